@@ -1,0 +1,14 @@
+# The DDS node around the simulation: topics, clock modes, the bcnav-sim binary.
+
+# Lockstep command bookkeeping: pure logic, no DDS (unit-tested alone).
+add_library(bcnav_sim_commands STATIC command_tracker.cpp)
+target_include_directories(bcnav_sim_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+bcnav_project_target(bcnav_sim_commands)
+
+add_library(bcnav_sim_node STATIC sim_node.cpp)
+target_link_libraries(bcnav_sim_node PUBLIC bcnav_sim bcnav_sim_commands PRIVATE bcnav_wire Threads::Threads)
+bcnav_project_target(bcnav_sim_node)
+
+add_executable(bcnav-sim main.cpp)
+target_link_libraries(bcnav-sim PRIVATE bcnav_sim_node CLI11::CLI11)
+bcnav_project_target(bcnav-sim)

@@ -1,0 +1,60 @@
+#include "node/command_tracker.hpp"
+
+namespace bcnav::sim {
+
+const char* to_string(CommandVerdict v) {
+  switch (v) {
+    case CommandVerdict::kAccepted: return "accepted";
+    case CommandVerdict::kDuplicate: return "duplicate";
+    case CommandVerdict::kStale: return "stale";
+    case CommandVerdict::kFuture: return "future";
+  }
+  return "?";
+}
+
+bool CommandTracker::track_sequence(const DriveInput& cmd) {
+  ++stats_.received;
+  if (!session_ || *session_ != cmd.session) {
+    if (session_) {
+      ++stats_.peer_resets;
+      reset_event_ = true;
+    }
+    session_ = cmd.session;
+    last_seq_ = cmd.seq;
+    return true;
+  }
+  if (last_seq_ && cmd.seq <= *last_seq_) {
+    ++stats_.duplicates;
+    return false;
+  }
+  if (last_seq_ && cmd.seq > *last_seq_ + 1) stats_.lost += cmd.seq - *last_seq_ - 1;
+  last_seq_ = cmd.seq;
+  return true;
+}
+
+CommandVerdict CommandTracker::on_lockstep(const DriveInput& cmd, std::uint64_t current_tick,
+                                           bool answered) {
+  if (!track_sequence(cmd)) return CommandVerdict::kDuplicate;
+  if (cmd.answers_tick < current_tick) {
+    ++stats_.stale;
+    return CommandVerdict::kStale;
+  }
+  if (cmd.answers_tick > current_tick) {
+    ++stats_.future;
+    return CommandVerdict::kFuture;
+  }
+  if (answered) {
+    ++stats_.duplicates;
+    return CommandVerdict::kDuplicate;
+  }
+  ++stats_.accepted;
+  return CommandVerdict::kAccepted;
+}
+
+CommandVerdict CommandTracker::on_realtime(const DriveInput& cmd) {
+  if (!track_sequence(cmd)) return CommandVerdict::kDuplicate;
+  ++stats_.accepted;
+  return CommandVerdict::kAccepted;
+}
+
+}  // namespace bcnav::sim

@@ -1,0 +1,145 @@
+// bcnav-sim: the simulated robot as a DDS node.
+//   bcnav-sim --world NAME|FILE --clock lockstep|realtime --domain N --seed S
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "node/sim_node.hpp"
+#include "world/world_loader.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+void write_stats_json(const std::string& path, const bcnav::sim::NodeStats& s,
+                      const bcnav::sim::Simulation& sim, const bcnav::sim::NodeConfig& nc) {
+  std::ofstream out(path);
+  const auto& c = s.commands;
+  out << "{\n"
+      << "  \"world\": \"" << sim.world().name << "\",\n"
+      << "  \"clock\": \"" << bcnav::sim::to_string(nc.clock) << "\",\n"
+      << "  \"ticks\": " << s.ticks << ",\n"
+      << "  \"sim_s\": " << s.sim_s << ",\n"
+      << "  \"wall_s\": " << s.wall_s << ",\n"
+      << "  \"published\": {\"scan\": " << s.scans << ", \"camera\": " << s.frames
+      << ", \"pose\": " << s.poses << ", \"contact\": " << s.contact_samples
+      << ", \"clock\": " << s.clock_samples << "},\n"
+      << "  \"failed_writes\": " << s.failed_writes << ",\n"
+      << "  \"resends\": " << s.resends << ",\n"
+      << "  \"overruns\": " << s.overruns << ",\n"
+      << "  \"skipped_periods\": " << s.skipped_periods << ",\n"
+      << "  \"command_timeouts\": " << s.command_timeouts << ",\n"
+      << "  \"contacts_total\": " << s.contacts_total << ",\n"
+      << "  \"commands\": {\"received\": " << c.received << ", \"accepted\": " << c.accepted
+      << ", \"duplicates\": " << c.duplicates << ", \"stale\": " << c.stale
+      << ", \"future\": " << c.future << ", \"lost\": " << c.lost
+      << ", \"peer_resets\": " << c.peer_resets << "}\n"
+      << "}\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace bcnav::sim;
+  CLI::App app{"bcnav-sim: the simulated robot (Simbody physics, laser, camera) as a DDS node"};
+  SimConfig sc;
+  NodeConfig nc;
+  std::string clock = "lockstep";
+  double camera_rate = 10.0;
+  double hfov_deg = sc.camera.hfov_rad * 180.0 / M_PI;
+  std::string stats_path;
+  bool quiet = false;
+
+  sc.world = kDefaultWorld;
+  app.add_option("--world", sc.world, "built-in world name or world file")->capture_default_str();
+  app.add_option("--spawn", sc.spawn, "spawn pose index")->capture_default_str();
+  app.add_option("--clock", clock, "lockstep | realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  app.add_option("--domain", nc.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--seed", sc.seed, "seed of the sensor noise")->capture_default_str();
+  app.add_option("--rate", sc.rate_hz, "control period rate, Hz (scan, pose, clock)")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--camera-rate", camera_rate, "camera rate, Hz (divides --rate)")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  app.add_option("--laser-rays", sc.laser.rays, "rays over 360 deg")->check(CLI::Range(1, 1440))->capture_default_str();
+  app.add_option("--laser-range", sc.laser.range_max_m, "laser maximum range, m")->capture_default_str();
+  app.add_option("--laser-noise", sc.laser.noise_std_m, "laser range noise std, m")->capture_default_str();
+  app.add_option("--camera-width", sc.camera.width, "image width")->check(CLI::Range(8, 256))->capture_default_str();
+  app.add_option("--camera-height", sc.camera.height, "image height")->check(CLI::Range(8, 256))->capture_default_str();
+  app.add_option("--hfov-deg", hfov_deg, "camera horizontal field of view, deg")
+      ->check(CLI::Range(10.0, 170.0))
+      ->capture_default_str();
+  app.add_option("--camera-noise", sc.camera.noise_std, "pixel noise std (8-bit units)")->capture_default_str();
+  app.add_option("--duration", nc.duration_s, "simulated seconds to run (0 = until SIGINT/SIGTERM)")
+      ->capture_default_str();
+  app.add_option("--print-every", nc.print_every_s, "simulated seconds between status lines")
+      ->capture_default_str();
+  app.add_option("--resend-after", nc.resend_after_s,
+                 "lockstep: republish an unanswered tick after this many wall seconds")
+      ->capture_default_str();
+  app.add_option("--command-timeout", nc.command_timeout_s,
+                 "realtime: stop the robot when the newest command is older than this")
+      ->capture_default_str();
+  app.add_option("--peer-wait", nc.peer_wait_s,
+                 "lockstep: wall seconds to wait for a controller's endpoints before tick 0")
+      ->capture_default_str();
+  app.add_option("--stats", stats_path, "write run statistics as JSON to this file at exit");
+  app.add_flag("--quiet", quiet, "no status lines");
+  CLI11_PARSE(app, argc, argv);
+
+  nc.clock = clock == "lockstep" ? ClockMode::kLockstep : ClockMode::kRealtime;
+  if (quiet) nc.print_every_s = 0.0;
+  sc.camera.hfov_rad = hfov_deg * M_PI / 180.0;
+  const double every = sc.rate_hz / camera_rate;
+  sc.camera_every = static_cast<int>(std::lround(every));
+  if (sc.camera_every < 1 || std::abs(every - sc.camera_every) > 1e-6) {
+    std::fprintf(stderr, "bcnav-sim: --camera-rate %.3g must divide --rate %.3g\n", camera_rate,
+                 sc.rate_hz);
+    return 2;
+  }
+
+  install_signal_handlers();
+  try {
+    Simulation sim(sc);
+    SimNode node(sim, nc);
+    std::printf("[bcnav-sim] world %s (%s), clock %s, domain %d, %.0f Hz, camera %dx%d at %.1f Hz, "
+                "laser %d rays\n",
+                sim.world().name.c_str(), sim.world().source_path.c_str(), clock.c_str(),
+                nc.domain, sc.rate_hz, sc.camera.width, sc.camera.height, camera_rate,
+                sc.laser.rays);
+    std::fflush(stdout);
+    const NodeStats stats = node.run(g_stop);
+    std::printf("[bcnav-sim] stopped after %llu ticks, %.2f s simulated in %.2f s wall (x%.1f); "
+                "%llu resends, %llu overruns, %llu failed writes\n",
+                static_cast<unsigned long long>(stats.ticks), stats.sim_s, stats.wall_s,
+                stats.wall_s > 0 ? stats.sim_s / stats.wall_s : 0.0,
+                static_cast<unsigned long long>(stats.resends),
+                static_cast<unsigned long long>(stats.overruns),
+                static_cast<unsigned long long>(stats.failed_writes));
+    if (!stats_path.empty()) write_stats_json(stats_path, stats, sim, nc);
+  } catch (const WorldError& e) {
+    std::fprintf(stderr, "bcnav-sim: bad world: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bcnav-sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,375 @@
+#include "node/sim_node.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "bcnav_msgs/CameraFramePubSubTypes.h"
+#include "bcnav_msgs/ContactPubSubTypes.h"
+#include "bcnav_msgs/DriveCommandPubSubTypes.h"
+#include "bcnav_msgs/LaserScanPubSubTypes.h"
+#include "bcnav_msgs/Pose2DPubSubTypes.h"
+#include "bcnav_msgs/SimTickPubSubTypes.h"
+#include "wire/participant.hpp"
+
+namespace bcnav::sim {
+
+namespace msg = bcnav::msg;
+using wire::TopicId;
+
+const char* to_string(ClockMode mode) {
+  return mode == ClockMode::kLockstep ? "lockstep" : "realtime";
+}
+
+namespace {
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void sleep_until_ns(std::int64_t t_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+std::uint32_t random_session() {
+  std::random_device rd;
+  std::uint32_t s = 0;
+  while (s == 0) s = rd();
+  return s;
+}
+
+std::uint8_t contact_phase(ContactPhase p) {
+  switch (p) {
+    case ContactPhase::kBegin: return msg::CONTACT_BEGIN;
+    case ContactPhase::kOngoing: return msg::CONTACT_ONGOING;
+    case ContactPhase::kEnd: return msg::CONTACT_END;
+  }
+  return 0;
+}
+
+}  // namespace
+
+struct SimNode::Dds {
+  explicit Dds(int domain, SimNode& node)
+      : participant({.domain = domain, .name = "bcnav-sim", .type_lookup_client = false}),
+        scan(participant, TopicId::kScan),
+        camera(participant, TopicId::kCamera),
+        pose(participant, TopicId::kPose),
+        contact(participant, TopicId::kContact),
+        clock(participant, TopicId::kClock),
+        drive(participant, TopicId::kDrive,
+              [&node](const msg::DriveCommand& c, const wire::dds::SampleInfo&) {
+                DriveInput in;
+                in.seq = c.header().seq();
+                in.answers_tick = c.answers_tick();
+                in.session = c.session();
+                in.linear_mps = c.linear_mps();
+                in.angular_rps = c.angular_rps();
+                in.stop = (c.flags() & msg::DRIVE_FLAG_STOP) != 0;
+                node.on_command(in);
+              }) {}
+
+  wire::Participant participant;
+  wire::Writer<msg::LaserScanPubSubType> scan;
+  wire::Writer<msg::CameraFramePubSubType> camera;
+  wire::Writer<msg::Pose2DPubSubType> pose;
+  wire::Writer<msg::ContactPubSubType> contact;
+  wire::Writer<msg::SimTickPubSubType> clock;
+  wire::Reader<msg::DriveCommandPubSubType> drive;
+};
+
+SimNode::SimNode(Simulation& sim, const NodeConfig& config)
+    : sim_(sim), config_(config), session_(random_session()) {
+  const auto& cam = sim_.config().camera;
+  if (static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height) * 3 >
+      msg::CAMERA_MAX_BYTES) {
+    throw std::invalid_argument("camera " + std::to_string(cam.width) + "x" +
+                                std::to_string(cam.height) +
+                                " does not fit a CameraFrame (at most 196608 bytes)");
+  }
+  if (sim_.config().laser.rays < 1 ||
+      static_cast<std::uint32_t>(sim_.config().laser.rays) > msg::LASER_SCAN_MAX_RAYS) {
+    throw std::invalid_argument("laser rays must be in 1..1440");
+  }
+  dds_ = std::make_unique<Dds>(config.domain, *this);
+}
+
+SimNode::~SimNode() = default;
+
+void SimNode::on_command(const DriveInput& cmd) {
+  std::lock_guard lock(mutex_);
+  if (config_.clock == ClockMode::kLockstep) {
+    const CommandVerdict v = tracker_.on_lockstep(cmd, current_tick_, answered_);
+    if (v == CommandVerdict::kAccepted) {
+      command_ = cmd;
+      answered_ = true;
+      answered_cv_.notify_all();
+    }
+  } else if (tracker_.on_realtime(cmd) == CommandVerdict::kAccepted) {
+    command_ = cmd;
+    command_time_ns_ = monotonic_ns();
+  }
+}
+
+void SimNode::publish_tick(std::int64_t stamp_ns) {
+  const RobotState st = sim_.state();
+  std::uint8_t published = 0;
+  auto count_write = [this](bool ok, std::uint64_t& counter) {
+    if (ok) {
+      ++counter;
+    } else {
+      ++stats_.failed_writes;
+    }
+    return ok;
+  };
+
+  if (count_write(dds_->scan.publish([&](msg::LaserScan& s) {
+                    const LaserConfig& lc = sim_.laser().config();
+                    s.header().stamp_ns(stamp_ns);
+                    s.angle_min_rad(0.0f);
+                    s.angle_increment_rad(static_cast<float>(sim_.laser().angle_increment()));
+                    s.range_min_m(static_cast<float>(lc.range_min_m));
+                    s.range_max_m(static_cast<float>(lc.range_max_m));
+                    s.count(static_cast<std::uint32_t>(lc.rays));
+                    sim_.scan(std::span<float>(s.ranges_m().data(), static_cast<std::size_t>(lc.rays)));
+                  }),
+                  stats_.scans)) {
+    published |= msg::PUBLISHED_SCAN;
+  }
+
+  if (count_write(dds_->pose.publish([&](msg::Pose2D& p) {
+                    p.header().stamp_ns(stamp_ns);
+                    p.x_m(st.pose.x);
+                    p.y_m(st.pose.y);
+                    p.yaw_rad(st.pose.yaw);
+                    p.forward_mps(st.forward_mps);
+                    p.yaw_rate_rps(st.yaw_rate_rps);
+                  }),
+                  stats_.poses)) {
+    published |= msg::PUBLISHED_POSE;
+  }
+
+  if (sim_.camera_due()) {
+    const CameraConfig& cc = sim_.camera().config();
+    // Rendered straight into the middleware's (loaned, shared-memory) sample: no extra copy.
+    if (count_write(dds_->camera.publish([&](msg::CameraFrame& f) {
+                      f.header().stamp_ns(stamp_ns);
+                      f.hfov_rad(static_cast<float>(cc.hfov_rad));
+                      f.width(static_cast<std::uint16_t>(cc.width));
+                      f.height(static_cast<std::uint16_t>(cc.height));
+                      f.step_bytes(static_cast<std::uint16_t>(cc.width * 3));
+                      f.encoding(msg::ENCODING_RGB8);
+                      f.reserved(0);
+                      sim_.render(std::span<std::uint8_t>(f.data().data(), sim_.camera().bytes()));
+                    }),
+                    stats_.frames)) {
+      published |= msg::PUBLISHED_CAMERA;
+    }
+  }
+
+  for (const ContactReport& c : sim_.contacts()) {
+    if (count_write(dds_->contact.publish([&](msg::Contact& m) {
+                      m.header().stamp_ns(stamp_ns);
+                      m.point_x_m(c.point.x());
+                      m.point_y_m(c.point.y());
+                      m.normal_x(c.normal.x());
+                      m.normal_y(c.normal.y());
+                      m.depth_m(c.depth_m);
+                      m.force_n(c.force_n);
+                      m.surface_id(c.surface_id);
+                      m.contacts_total(sim_.contacts_total());
+                      m.phase(contact_phase(c.phase));
+                    }),
+                    stats_.contact_samples)) {
+      published |= msg::PUBLISHED_CONTACT;
+    }
+  }
+  stats_.contacts_total = sim_.contacts_total();
+
+  count_write(dds_->clock.publish([&](msg::SimTick& t) {
+                t.header().stamp_ns(stamp_ns);
+                t.tick(sim_.tick());
+                t.period_ns(sim_.period_ns());
+                t.session(session_);
+                t.clock_mode(config_.clock == ClockMode::kLockstep ? msg::CLOCK_MODE_LOCKSTEP
+                                                                   : msg::CLOCK_MODE_REALTIME);
+                t.published(published);
+              }),
+              stats_.clock_samples);
+}
+
+bool SimNode::done() const {
+  return config_.duration_s > 0.0 &&
+         static_cast<double>(sim_.stamp_ns()) * 1e-9 >= config_.duration_s - 1e-9;
+}
+
+void SimNode::print_status(bool force) {
+  if (config_.print_every_s <= 0.0) return;
+  const double t = static_cast<double>(sim_.stamp_ns()) * 1e-9;
+  if (!force && t + 1e-9 < next_print_s_) return;
+  next_print_s_ = t + config_.print_every_s;
+  const RobotState st = sim_.state();
+  CommandStats cs;
+  {
+    std::lock_guard lock(mutex_);
+    cs = tracker_.stats();
+  }
+  std::printf(
+      "[bcnav-sim] t=%7.2fs tick=%-6llu published: scan %llu pose %llu camera %llu contact %llu "
+      "clock %llu | drive %llu (dup %llu stale %llu future %llu lost %llu resets %llu) | "
+      "x=%.2f y=%.2f yaw=%.1fdeg v=%.2f w=%.2f contacts=%llu\n",
+      t, static_cast<unsigned long long>(sim_.tick()), static_cast<unsigned long long>(stats_.scans),
+      static_cast<unsigned long long>(stats_.poses), static_cast<unsigned long long>(stats_.frames),
+      static_cast<unsigned long long>(stats_.contact_samples),
+      static_cast<unsigned long long>(stats_.clock_samples),
+      static_cast<unsigned long long>(cs.accepted), static_cast<unsigned long long>(cs.duplicates),
+      static_cast<unsigned long long>(cs.stale), static_cast<unsigned long long>(cs.future),
+      static_cast<unsigned long long>(cs.lost), static_cast<unsigned long long>(cs.peer_resets),
+      st.pose.x, st.pose.y, st.pose.yaw * 180.0 / M_PI, st.forward_mps, st.yaw_rate_rps,
+      static_cast<unsigned long long>(sim_.contacts_total()));
+  std::fflush(stdout);
+}
+
+void SimNode::run_lockstep(const std::atomic<bool>& stop) {
+  // Give discovery a moment so tick 0 is not published into the void; resends cover the rest.
+  const std::int64_t wait_until = monotonic_ns() + static_cast<std::int64_t>(config_.peer_wait_s * 1e9);
+  while (!stop && monotonic_ns() < wait_until &&
+         (dds_->drive.current() == 0 || dds_->clock.current() == 0 ||
+          dds_->scan.current() == 0 || dds_->pose.current() == 0)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+
+  bool peer_seen = false;
+  while (!stop && !done()) {
+    {
+      std::lock_guard lock(mutex_);
+      current_tick_ = sim_.tick();
+      answered_ = false;
+    }
+    publish_tick(sim_.stamp_ns());
+    ++stats_.ticks;
+
+    DriveInput cmd;
+    {
+      std::unique_lock lock(mutex_);
+      std::int64_t resend_at =
+          monotonic_ns() + static_cast<std::int64_t>(config_.resend_after_s * 1e9);
+      std::int64_t last_warning = monotonic_ns();
+      while (!answered_ && !stop) {
+        answered_cv_.wait_for(lock, std::chrono::milliseconds(20));
+        if (tracker_.take_reset_event()) {
+          std::printf("[bcnav-sim] controller restarted (new session) at tick %llu\n",
+                      static_cast<unsigned long long>(current_tick_));
+        }
+        if (answered_ || stop) break;
+        const std::int64_t now = monotonic_ns();
+        const int peers = dds_->drive.current();
+        if (peers > 0) peer_seen = true;
+        if (now >= resend_at) {
+          // A late joiner or a lost sample: republish this tick (same stamp, next seq).
+          lock.unlock();
+          publish_tick(sim_.stamp_ns());
+          ++stats_.resends;
+          lock.lock();
+          resend_at = now + static_cast<std::int64_t>(config_.resend_after_s * 1e9);
+        }
+        if (now - last_warning > 5'000'000'000LL) {
+          last_warning = now;
+          std::printf("[bcnav-sim] lockstep: waiting for a drive command answering tick %llu (%s)\n",
+                      static_cast<unsigned long long>(current_tick_),
+                      peers == 0 ? (peer_seen ? "controller lost" : "no controller yet")
+                                 : "controller matched but silent");
+          std::fflush(stdout);
+        }
+      }
+      cmd = command_;
+    }
+    if (stop) break;
+    if (cmd.stop) {
+      sim_.command(0.0, 0.0);
+    } else {
+      sim_.command(cmd.linear_mps, cmd.angular_rps);
+    }
+    sim_.advance();
+    print_status(false);
+  }
+}
+
+void SimNode::run_realtime(const std::atomic<bool>& stop) {
+  const std::int64_t period = sim_.period_ns();
+  std::int64_t next = monotonic_ns();
+  bool timed_out = true;  // no command yet
+  while (!stop && !done()) {
+    publish_tick(monotonic_ns());
+    ++stats_.ticks;
+
+    next += period;
+    const std::int64_t now = monotonic_ns();
+    if (now > next) {
+      // Overrun: skip the missed periods rather than running them back to back.
+      ++stats_.overruns;
+      const std::int64_t missed = (now - next) / period + 1;
+      stats_.skipped_periods += static_cast<std::uint64_t>(missed);
+      next += missed * period;
+    }
+    sleep_until_ns(next);
+
+    DriveInput cmd;
+    std::int64_t received = -1;
+    {
+      std::lock_guard lock(mutex_);
+      cmd = command_;
+      received = command_time_ns_;
+      if (tracker_.take_reset_event()) {
+        std::printf("[bcnav-sim] controller restarted (new session)\n");
+      }
+    }
+    const bool fresh =
+        received >= 0 &&
+        monotonic_ns() - received <= static_cast<std::int64_t>(config_.command_timeout_s * 1e9);
+    if (!fresh && !timed_out) {
+      ++stats_.command_timeouts;
+      std::printf("[bcnav-sim] realtime: no drive command for %.2f s, stopping the robot\n",
+                  config_.command_timeout_s);
+    }
+    timed_out = !fresh;
+    if (fresh && !cmd.stop) {
+      sim_.command(cmd.linear_mps, cmd.angular_rps);
+    } else {
+      sim_.command(0.0, 0.0);
+    }
+    sim_.advance();
+    print_status(false);
+  }
+}
+
+NodeStats SimNode::run(const std::atomic<bool>& stop) {
+  const std::int64_t start = monotonic_ns();
+  next_print_s_ = 0.0;
+  if (config_.clock == ClockMode::kLockstep) {
+    run_lockstep(stop);
+  } else {
+    run_realtime(stop);
+  }
+  print_status(true);
+  stats_.sim_s = static_cast<double>(sim_.stamp_ns()) * 1e-9;
+  stats_.wall_s = static_cast<double>(monotonic_ns() - start) * 1e-9;
+  std::lock_guard lock(mutex_);
+  stats_.commands = tracker_.stats();
+  return stats_;
+}
+
+}  // namespace bcnav::sim

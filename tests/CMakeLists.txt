@@ -1,0 +1,26 @@
+# Every test is a CTest test with a label: unit, integration, timing, alloc or fuzz.
+#   ctest -L unit         fast, hermetic, also run under ASan+UBSan
+#   ctest -L integration  several processes over DDS
+
+# bcnav_gtest(NAME LABEL label SOURCES ... LIBS ... [TIMEOUT s])
+function(bcnav_gtest name)
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  bcnav_project_target(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
+    ENVIRONMENT "BCNAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(fuzz)
+# The sanitizer build runs the unit label only: skip the multi-process tests there.
+if(NOT BCNAV_SANITIZE)
+  add_subdirectory(integration)
+endif()

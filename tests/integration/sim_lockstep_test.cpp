@@ -1,0 +1,212 @@
+// bcnav-sim as a separate process, driven over DDS by a small lockstep peer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include "support/child_process.hpp"
+#include "tools/drive_script/lockstep_peer.hpp"
+
+namespace bcnav {
+namespace {
+
+using namespace std::chrono_literals;
+using test::ChildProcess;
+
+std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("bcnav_it_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+// Reads an integer field `"key": N` from the simulation's stats JSON.
+long long json_int(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\": ([0-9]+)");
+  std::smatch m;
+  if (!std::regex_search(json, m, re)) return -1;
+  return std::stoll(m[1].str());
+}
+
+TEST(SimLockstep, ExchangesTicksInOrderWithoutSkipping) {
+  const int domain = test::test_domain(1);
+  const int kTicks = 300;
+  const std::string stats = temp_path("lockstep_stats.json");
+  const std::string log = temp_path("lockstep_sim.log");
+  tools::LockstepPeer peer({.domain = domain});
+  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--clock", "lockstep",
+                                 "--duration", std::to_string(kTicks * 0.05), "--stats", stats,
+                                 "--print-every", "5"},
+                   log);
+
+  tools::TickSamples s;
+  std::int64_t period = 0;
+  int frames = 0;
+  for (int i = 0; i < kTicks; ++i) {
+    ASSERT_TRUE(peer.next(s, 20s)) << "no tick " << i << "; sim log:\n" << test::read_file(log);
+    ASSERT_EQ(s.tick.tick(), static_cast<std::uint64_t>(i)) << "ticks out of order";
+    period = s.tick.period_ns();
+    ASSERT_EQ(period, 50'000'000);
+    const std::int64_t stamp = static_cast<std::int64_t>(i) * period;
+    EXPECT_EQ(s.tick.header().stamp_ns(), stamp);
+    EXPECT_EQ(s.scan.header().stamp_ns(), stamp);
+    EXPECT_EQ(s.pose.header().stamp_ns(), stamp);
+    EXPECT_EQ(s.scan.count(), 24u);
+    for (std::uint32_t r = 0; r < s.scan.count(); ++r) {
+      ASSERT_TRUE(std::isfinite(s.scan.ranges_m()[r]));
+      ASSERT_GE(s.scan.ranges_m()[r], s.scan.range_min_m());
+      ASSERT_LE(s.scan.ranges_m()[r], s.scan.range_max_m());
+    }
+    if (i % 2 == 0) {
+      ASSERT_TRUE(s.has_camera) << "camera due at 10 Hz on tick " << i;
+      EXPECT_EQ(s.camera.header().stamp_ns(), stamp);
+      EXPECT_EQ(s.camera.width(), 256);
+      ++frames;
+    } else {
+      EXPECT_FALSE(s.has_camera);
+    }
+    // Turn slowly on the spot: the pose must follow the commands we send.
+    peer.answer(s.tick.tick(), 0.0, 0.5);
+  }
+  const auto code = sim.wait(20s);
+  ASSERT_TRUE(code.has_value()) << "bcnav-sim did not stop after --duration";
+  EXPECT_EQ(*code, 0) << test::read_file(log);
+  EXPECT_EQ(frames, kTicks / 2);
+
+  const auto st = peer.stats();
+  EXPECT_EQ(st.ticks, static_cast<std::uint64_t>(kTicks));
+  EXPECT_EQ(st.skipped_ticks, 0u);
+  EXPECT_EQ(st.backwards_ticks, 0u);
+  EXPECT_EQ(st.stamp_errors, 0u);
+  EXPECT_EQ(st.seq_gaps, 0u);
+  EXPECT_EQ(st.incomplete_ticks, 0u);
+  EXPECT_GT(std::abs(s.pose.yaw_rate_rps()), 0.3) << "the robot did not follow the command";
+
+  const std::string json = test::read_file(stats);
+  EXPECT_EQ(json_int(json, "accepted"), kTicks) << json;
+  EXPECT_EQ(json_int(json, "duplicates"), 0) << json;
+  EXPECT_EQ(json_int(json, "stale"), 0) << json;
+  EXPECT_EQ(json_int(json, "lost"), 0) << json;
+  EXPECT_EQ(json_int(json, "failed_writes"), 0) << json;
+}
+
+TEST(SimLockstep, CountsDuplicatesGapsAndAPeerRestart) {
+  const int domain = test::test_domain(2);
+  const std::string stats = temp_path("faults_stats.json");
+  const std::string log = temp_path("faults_sim.log");
+  tools::LockstepPeer peer({.domain = domain, .session = 1111, .want_camera = false});
+  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--duration", "3",
+                                 "--stats", stats, "--quiet"},
+                   log);
+  tools::TickSamples s;
+  std::uint32_t session = 1111;
+  for (int i = 0; i < 60; ++i) {
+    ASSERT_TRUE(peer.next(s, 20s)) << test::read_file(log);
+    const std::uint64_t tick = s.tick.tick();
+    if (i == 10) {
+      peer.send(tick, 0.1, 0.0, session);
+      peer.send(tick, 0.1, 0.0, session);  // a second answer to the same tick
+    } else if (i == 20) {
+      peer.send(tick, 0.1, 0.0, session, /*skip_seq=*/true);  // one sample "lost"
+    } else if (i == 30) {
+      session = 2222;  // the controller "restarted"
+      peer.send(tick, 0.1, 0.0, session);
+    } else if (i == 40) {
+      peer.send(tick - 1, 0.1, 0.0, session);  // stale: answers the previous tick
+      peer.send(tick, 0.1, 0.0, session);
+    } else {
+      peer.send(tick, 0.1, 0.0, session);
+    }
+  }
+  ASSERT_EQ(sim.wait(20s), 0) << test::read_file(log);
+  const std::string json = test::read_file(stats);
+  EXPECT_EQ(json_int(json, "accepted"), 60) << json;
+  EXPECT_EQ(json_int(json, "duplicates"), 1) << json;
+  EXPECT_EQ(json_int(json, "lost"), 1) << json;
+  EXPECT_EQ(json_int(json, "peer_resets"), 1) << json;
+  EXPECT_EQ(json_int(json, "stale"), 1) << json;
+  EXPECT_NE(test::read_file(log).find("controller restarted"), std::string::npos);
+}
+
+TEST(SimLockstep, LateJoiningPeerIsServedByResend) {
+  const int domain = test::test_domain(3);
+  const std::string log = temp_path("late_sim.log");
+  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--duration", "1",
+                                 "--peer-wait", "0", "--resend-after", "0.3", "--quiet"},
+                   log);
+  std::this_thread::sleep_for(1500ms);  // the simulation published tick 0 to nobody
+  tools::LockstepPeer peer({.domain = domain, .want_camera = true});
+  tools::TickSamples s;
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(peer.next(s, 20s)) << test::read_file(log);
+    EXPECT_EQ(s.tick.tick(), static_cast<std::uint64_t>(i));
+    peer.answer(s.tick.tick(), 0.0, 0.0);
+  }
+  EXPECT_EQ(sim.wait(20s), 0) << test::read_file(log);
+}
+
+TEST(SimRealtime, KeepsItsRateWithoutWaitingForAnybody) {
+  const int domain = test::test_domain(4);
+  const std::string stats = temp_path("rt_stats.json");
+  const std::string log = temp_path("rt_sim.log");
+  tools::LockstepPeer peer({.domain = domain, .want_camera = true});
+  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--clock", "realtime",
+                                 "--duration", "4", "--stats", stats, "--quiet"},
+                   log);
+  // Never answer: real time must not wait. Count what arrives in a 2 s window.
+  tools::TickSamples s;
+  ASSERT_TRUE(peer.next(s, 20s)) << test::read_file(log);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto before = peer.stats();
+  std::int64_t last_stamp = s.tick.header().stamp_ns();
+  while (std::chrono::steady_clock::now() - t0 < 2s) {
+    if (peer.next(s, 1s)) {
+      EXPECT_GT(s.tick.header().stamp_ns(), last_stamp) << "stamps must increase";
+      last_stamp = s.tick.header().stamp_ns();
+    }
+  }
+  const double window = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto after = peer.stats();
+  const double scan_hz = static_cast<double>(after.scans - before.scans) / window;
+  const double frame_hz = static_cast<double>(after.frames - before.frames) / window;
+  // Wide bands: the machine is shared. 20 Hz and 10 Hz nominal.
+  EXPECT_NEAR(scan_hz, 20.0, 3.0);
+  EXPECT_NEAR(frame_hz, 10.0, 2.0);
+  ASSERT_EQ(sim.wait(20s), 0) << test::read_file(log);
+  const std::string json = test::read_file(stats);
+  EXPECT_EQ(json_int(json, "accepted"), 0) << json;
+  EXPECT_GE(json_int(json, "ticks"), 76) << json;  // 4 s at 20 Hz, minus start-up slack
+}
+
+TEST(SimNode, StopsCleanlyOnSigterm) {
+  const int domain = test::test_domain(5);
+  const std::string log = temp_path("sigterm_sim.log");
+  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--clock", "realtime",
+                                 "--quiet"},
+                   log);
+  std::this_thread::sleep_for(1500ms);
+  sim.signal(SIGTERM);
+  const auto code = sim.wait(5s);
+  ASSERT_TRUE(code.has_value()) << "bcnav-sim ignored SIGTERM";
+  EXPECT_EQ(*code, 0) << test::read_file(log);
+  EXPECT_NE(test::read_file(log).find("stopped after"), std::string::npos);
+}
+
+TEST(SimNode, RefusesABadWorldNamingTheFile) {
+  const std::string bad = temp_path("bad_world.yaml");
+  {
+    std::ofstream f(bad);
+    f << "bcnav_world: 99\nname: x\n";
+  }
+  const std::string log = temp_path("bad_world.log");
+  ChildProcess sim("bcnav-sim", {"--world", bad, "--domain", std::to_string(test::test_domain(6))}, log);
+  const auto code = sim.wait(20s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 2);
+  const std::string out = test::read_file(log);
+  EXPECT_NE(out.find("bad_world.yaml:1"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace bcnav

@@ -1,0 +1,94 @@
+// Starting, signalling and reaping a child process in tests (bcnav-sim and friends).
+#pragma once
+
+#include <signal.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace bcnav::test {
+
+// Where the project's binaries are: CTest sets BCNAV_BIN_DIR.
+inline std::string bin_dir() {
+  const char* d = std::getenv("BCNAV_BIN_DIR");
+  if (d == nullptr) throw std::runtime_error("BCNAV_BIN_DIR is not set (run the test via ctest)");
+  return d;
+}
+
+// A DDS domain of its own for each test process, so tests can run side by side.
+inline int test_domain(int offset = 0) {
+  return 100 + static_cast<int>((static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(offset)) % 100u);
+}
+
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class ChildProcess {
+ public:
+  // Starts `program` (a name in bin_dir()) with `args`; stdout and stderr go to `log_path`.
+  ChildProcess(const std::string& program, const std::vector<std::string>& args,
+               const std::string& log_path) {
+    std::vector<std::string> argv_s{bin_dir() + "/" + program};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    const int rc = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) throw std::runtime_error("cannot start " + argv_s[0]);
+  }
+  ~ChildProcess() {
+    if (pid_ > 0 && !status_) {
+      kill(pid_, SIGKILL);
+      int st = 0;
+      waitpid(pid_, &st, 0);
+    }
+  }
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  void signal(int sig) { kill(pid_, sig); }
+
+  // Exit code, or -signal if killed by one; nullopt when still running after `timeout`.
+  std::optional<int> wait(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!status_) {
+      int st = 0;
+      const pid_t r = waitpid(pid_, &st, WNOHANG);
+      if (r == pid_) {
+        status_ = WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
+        break;
+      }
+      if (std::chrono::steady_clock::now() > deadline) return std::nullopt;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return status_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+};
+
+}  // namespace bcnav::test

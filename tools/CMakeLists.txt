@@ -1,0 +1,5 @@
+add_subdirectory(world)
+add_subdirectory(drive_script)
+if(BCNAV_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,10 @@
+# A lockstep peer of bcnav-sim (library, used by tests and benchmarks) and bcnav-drive-script.
+add_library(bcnav_lockstep_peer STATIC lockstep_peer.cpp)
+target_include_directories(bcnav_lockstep_peer PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(bcnav_lockstep_peer PUBLIC bcnav_msgs PRIVATE bcnav_wire)
+bcnav_project_target(bcnav_lockstep_peer)
+
+add_executable(bcnav-drive-script main.cpp)
+target_link_libraries(bcnav-drive-script PRIVATE bcnav_lockstep_peer CLI11::CLI11
+                      opencv_core opencv_imgproc opencv_imgcodecs)
+bcnav_project_target(bcnav-drive-script)

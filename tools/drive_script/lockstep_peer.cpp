@@ -1,0 +1,235 @@
+#include "tools/drive_script/lockstep_peer.hpp"
+
+#include <algorithm>
+#include <random>
+
+#include "bcnav_msgs/CameraFramePubSubTypes.h"
+#include "bcnav_msgs/ContactPubSubTypes.h"
+#include "bcnav_msgs/DriveCommandPubSubTypes.h"
+#include "bcnav_msgs/LaserScanPubSubTypes.h"
+#include "bcnav_msgs/Pose2DPubSubTypes.h"
+#include "bcnav_msgs/SimTickPubSubTypes.h"
+#include "wire/participant.hpp"
+
+namespace bcnav::tools {
+
+using wire::TopicId;
+
+namespace {
+
+enum Stream { kScan = 0, kPose, kCamera, kContact, kClock };
+constexpr std::size_t kKeep = 8;  // samples kept per topic while waiting for their tick
+
+template <class T>
+void keep_bounded(std::deque<T>& q, T&& v) {
+  q.push_back(std::move(v));
+  while (q.size() > kKeep) q.pop_front();
+}
+
+template <class Q>
+auto find_stamp(Q& q, std::int64_t stamp) {
+  return std::find_if(q.rbegin(), q.rend(), [stamp](const auto& s) {
+    if constexpr (requires { s->header(); }) {
+      return s->header().stamp_ns() == stamp;
+    } else {
+      return s.header().stamp_ns() == stamp;
+    }
+  });
+}
+
+}  // namespace
+
+struct LockstepPeer::Dds {
+  Dds(LockstepPeer& peer, const Options& o)
+      : participant({.domain = o.domain, .name = "bcnav-lockstep-peer"}),
+        drive(participant, TopicId::kDrive),
+        clock(participant, TopicId::kClock,
+              [&peer](const msg::SimTick& t, const wire::dds::SampleInfo&) { peer.on_tick(t); }),
+        scan(participant, TopicId::kScan,
+             [&peer](const msg::LaserScan& s, const wire::dds::SampleInfo&) {
+               std::lock_guard lock(peer.mutex_);
+               peer.check_seq(kScan, s.header().seq());
+               ++peer.stats_.scans;
+               keep_bounded(peer.scans_, msg::LaserScan(s));
+               peer.cv_.notify_all();
+             }),
+        pose(participant, TopicId::kPose,
+             [&peer](const msg::Pose2D& p, const wire::dds::SampleInfo&) {
+               std::lock_guard lock(peer.mutex_);
+               peer.check_seq(kPose, p.header().seq());
+               ++peer.stats_.poses;
+               keep_bounded(peer.poses_, msg::Pose2D(p));
+               peer.cv_.notify_all();
+             }),
+        contact(participant, TopicId::kContact,
+                [&peer](const msg::Contact& c, const wire::dds::SampleInfo&) {
+                  std::lock_guard lock(peer.mutex_);
+                  peer.check_seq(kContact, c.header().seq());
+                  ++peer.stats_.contacts;
+                  peer.contacts_.push_back(c);
+                  peer.cv_.notify_all();
+                }) {
+    if (o.want_camera) {
+      camera = std::make_unique<wire::Reader<msg::CameraFramePubSubType>>(
+          participant, TopicId::kCamera,
+          [&peer](const msg::CameraFrame& f, const wire::dds::SampleInfo&) {
+            auto copy = std::make_unique<msg::CameraFrame>(f);
+            std::lock_guard lock(peer.mutex_);
+            peer.check_seq(kCamera, f.header().seq());
+            ++peer.stats_.frames;
+            keep_bounded(peer.frames_, std::move(copy));
+            peer.cv_.notify_all();
+          });
+    }
+  }
+
+  wire::Participant participant;
+  wire::Writer<msg::DriveCommandPubSubType> drive;
+  wire::Reader<msg::SimTickPubSubType> clock;
+  wire::Reader<msg::LaserScanPubSubType> scan;
+  wire::Reader<msg::Pose2DPubSubType> pose;
+  wire::Reader<msg::ContactPubSubType> contact;
+  std::unique_ptr<wire::Reader<msg::CameraFramePubSubType>> camera;
+};
+
+LockstepPeer::LockstepPeer(const Options& options) : session_(options.session) {
+  if (session_ == 0) {
+    std::random_device rd;
+    while (session_ == 0) session_ = rd();
+  }
+  dds_ = std::make_unique<Dds>(*this, options);
+}
+
+LockstepPeer::~LockstepPeer() { dds_.reset(); }
+
+void LockstepPeer::check_seq(int stream, std::uint64_t seq) {
+  const auto i = static_cast<std::size_t>(stream);
+  if (seen_[i] && seq != last_seq_[i] + 1) {
+    stats_.seq_gaps += seq > last_seq_[i] ? seq - last_seq_[i] - 1 : 1;
+  }
+  seen_[i] = true;
+  last_seq_[i] = seq;
+}
+
+void LockstepPeer::on_tick(const msg::SimTick& t) {
+  std::lock_guard lock(mutex_);
+  check_seq(kClock, t.header().seq());
+  ++stats_.clocks;
+  if (t.header().stamp_ns() != static_cast<std::int64_t>(t.tick()) * t.period_ns()) {
+    ++stats_.stamp_errors;
+  }
+  if (newest_tick_) {
+    if (t.tick() == *newest_tick_) {
+      ++stats_.repeated_ticks;
+      return;  // republished while waiting for us; we already have it queued or answered
+    }
+    if (t.tick() < *newest_tick_) {
+      ++stats_.backwards_ticks;
+      return;
+    }
+    if (t.tick() > *newest_tick_ + 1) stats_.skipped_ticks += t.tick() - *newest_tick_ - 1;
+  }
+  newest_tick_ = t.tick();
+  ticks_.push_back(t);
+  cv_.notify_all();
+}
+
+bool LockstepPeer::next(TickSamples& out, std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    if (!ticks_.empty()) {
+      const msg::SimTick& t = ticks_.front();
+      const std::int64_t stamp = t.header().stamp_ns();
+      const std::uint8_t p = t.published();
+      auto s = find_stamp(scans_, stamp);
+      auto q = find_stamp(poses_, stamp);
+      auto f = find_stamp(frames_, stamp);
+      const bool need_camera = (p & msg::PUBLISHED_CAMERA) && dds_->camera;
+      const bool ready = (!(p & msg::PUBLISHED_SCAN) || s != scans_.rend()) &&
+                         (!(p & msg::PUBLISHED_POSE) || q != poses_.rend()) &&
+                         (!need_camera || f != frames_.rend());
+      // Each topic arrives in order, so a sample newer than this tick on a topic that lacks
+      // this tick's sample means it will never come (lost before the endpoints matched, or
+      // dropped in real time): give the tick up instead of waiting for ever.
+      auto newer = [stamp](const auto& q2) {
+        if (q2.empty()) return false;
+        if constexpr (requires { q2.back()->header(); }) {
+          return q2.back()->header().stamp_ns() > stamp;
+        } else {
+          return q2.back().header().stamp_ns() > stamp;
+        }
+      };
+      const bool lost = ((p & msg::PUBLISHED_SCAN) && s == scans_.rend() && newer(scans_)) ||
+                        ((p & msg::PUBLISHED_POSE) && q == poses_.rend() && newer(poses_)) ||
+                        (need_camera && f == frames_.rend() && newer(frames_));
+      if (!ready && lost) {
+        ++stats_.incomplete_ticks;
+        ticks_.pop_front();
+        continue;
+      }
+      if (ready) {
+        out.tick = t;
+        if (s != scans_.rend()) out.scan = *s;
+        if (q != poses_.rend()) out.pose = *q;
+        out.has_camera = need_camera;
+        if (need_camera) out.camera = **f;
+        out.contacts.clear();
+        for (auto it = contacts_.begin(); it != contacts_.end();) {
+          if (it->header().stamp_ns() <= stamp) {
+            out.contacts.push_back(*it);
+            it = contacts_.erase(it);
+          } else {
+            ++it;
+          }
+        }
+        delivered_tick_ = t.tick();
+        delivered_stamp_ = stamp;
+        ticks_.pop_front();
+        ++stats_.ticks;
+        return true;
+      }
+    }
+    if (cv_.wait_until(lock, deadline) == std::cv_status::timeout) return false;
+  }
+}
+
+void LockstepPeer::answer(std::uint64_t tick, double linear_mps, double angular_rps, bool stop) {
+  std::int64_t stamp = 0;
+  {
+    std::lock_guard lock(mutex_);
+    stamp = delivered_stamp_;
+  }
+  dds_->drive.publish([&](msg::DriveCommand& c) {
+    c.header().stamp_ns(stamp);  // the peer's clock is the simulation's
+    c.answers_tick(tick);
+    c.linear_mps(linear_mps);
+    c.angular_rps(angular_rps);
+    c.session(session_);
+    c.flags(stop ? msg::DRIVE_FLAG_STOP : 0);
+  });
+}
+
+void LockstepPeer::send(std::uint64_t answers_tick, double linear_mps, double angular_rps,
+                        std::uint32_t session, bool skip_seq) {
+  if (skip_seq) dds_->drive.inject_seq_gap(1);
+  dds_->drive.publish([&](msg::DriveCommand& c) {
+    c.header().stamp_ns(0);
+    c.answers_tick(answers_tick);
+    c.linear_mps(linear_mps);
+    c.angular_rps(angular_rps);
+    c.session(session);
+    c.flags(0);
+  });
+}
+
+PeerStats LockstepPeer::stats() const {
+  std::lock_guard lock(mutex_);
+  return stats_;
+}
+
+bool LockstepPeer::connected() const {
+  return dds_->clock.current() > 0 && dds_->drive.current() > 0;
+}
+
+}  // namespace bcnav::tools

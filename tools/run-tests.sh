@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds everything, runs every test,
+# then builds the unit tests with AddressSanitizer + UndefinedBehaviorSanitizer and runs them.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/setup.sh
+tools/build.sh
+
+echo "== tests (unit, timing, alloc, fuzz) =="
+(cd build && ctest --output-on-failure -j 2 -LE integration)
+echo "== tests (integration: several processes over DDS, one at a time) =="
+(cd build && ctest --output-on-failure -L integration)
+
+echo "== unit tests under ASan + UBSan =="
+BCNAV_BUILD_DIR=build-asan tools/build.sh -DBCNAV_SANITIZE=ON
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j 2 -L unit)
