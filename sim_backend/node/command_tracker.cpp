@@ -1,5 +1,7 @@
 #include "node/command_tracker.hpp"
 
+#include <cmath>
+
 namespace bcnav::sim {
 
 const char* to_string(CommandVerdict v) {
@@ -8,6 +10,7 @@ const char* to_string(CommandVerdict v) {
     case CommandVerdict::kDuplicate: return "duplicate";
     case CommandVerdict::kStale: return "stale";
     case CommandVerdict::kFuture: return "future";
+    case CommandVerdict::kInvalid: return "invalid";
   }
   return "?";
 }
@@ -47,12 +50,24 @@ CommandVerdict CommandTracker::on_lockstep(const DriveInput& cmd, std::uint64_t 
     ++stats_.duplicates;
     return CommandVerdict::kDuplicate;
   }
+  if (!finite(cmd)) {
+    ++stats_.invalid;
+    return CommandVerdict::kInvalid;
+  }
   ++stats_.accepted;
   return CommandVerdict::kAccepted;
 }
 
+bool CommandTracker::finite(const DriveInput& cmd) {
+  return std::isfinite(cmd.linear_mps) && std::isfinite(cmd.angular_rps);
+}
+
 CommandVerdict CommandTracker::on_realtime(const DriveInput& cmd) {
   if (!track_sequence(cmd)) return CommandVerdict::kDuplicate;
+  if (!finite(cmd)) {
+    ++stats_.invalid;
+    return CommandVerdict::kInvalid;
+  }
   ++stats_.accepted;
   return CommandVerdict::kAccepted;
 }

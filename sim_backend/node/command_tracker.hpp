@@ -22,6 +22,8 @@ enum class CommandVerdict : std::uint8_t {
   kDuplicate,  // a sample seen before, or a second answer to the same tick
   kStale,      // answers a tick already done
   kFuture,     // answers a tick not yet published: the peer is confused about the clock
+  kInvalid,    // answers the current tick but carries NaN or infinite velocities: the robot
+               // is stopped for this period (the tick counts as answered, so lockstep goes on)
 };
 
 const char* to_string(CommandVerdict v);
@@ -32,6 +34,7 @@ struct CommandStats {
   std::uint64_t duplicates = 0;
   std::uint64_t stale = 0;
   std::uint64_t future = 0;
+  std::uint64_t invalid = 0;      // non-finite velocities
   std::uint64_t lost = 0;         // gaps in header.seq within one session
   std::uint64_t peer_resets = 0;  // session changes after the first
 };
@@ -52,6 +55,7 @@ class CommandTracker {
   }
 
  private:
+  static bool finite(const DriveInput& cmd);
   // Tracks session and sequence; returns false for a repeated sample.
   bool track_sequence(const DriveInput& cmd);
 

@@ -46,7 +46,8 @@ void write_stats_json(const std::string& path, const bcnav::sim::NodeStats& s,
       << "  \"contacts_total\": " << s.contacts_total << ",\n"
       << "  \"commands\": {\"received\": " << c.received << ", \"accepted\": " << c.accepted
       << ", \"duplicates\": " << c.duplicates << ", \"stale\": " << c.stale
-      << ", \"future\": " << c.future << ", \"lost\": " << c.lost
+      << ", \"future\": " << c.future << ", \"invalid\": " << c.invalid
+      << ", \"lost\": " << c.lost
       << ", \"peer_resets\": " << c.peer_resets << "}\n"
       << "}\n";
 }

@@ -51,6 +51,15 @@ std::uint32_t random_session() {
   return s;
 }
 
+// What a command with non-finite velocities becomes: a stop, for the period it answers.
+DriveInput stop_command(const DriveInput& bad) {
+  DriveInput c = bad;
+  c.linear_mps = 0.0;
+  c.angular_rps = 0.0;
+  c.stop = true;
+  return c;
+}
+
 std::uint8_t contact_phase(ContactPhase p) {
   switch (p) {
     case ContactPhase::kBegin: return msg::CONTACT_BEGIN;
@@ -113,14 +122,18 @@ void SimNode::on_command(const DriveInput& cmd) {
   std::lock_guard lock(mutex_);
   if (config_.clock == ClockMode::kLockstep) {
     const CommandVerdict v = tracker_.on_lockstep(cmd, current_tick_, answered_);
-    if (v == CommandVerdict::kAccepted) {
+    if (v == CommandVerdict::kAccepted || v == CommandVerdict::kInvalid) {
       command_ = cmd;
+      if (v == CommandVerdict::kInvalid) command_ = stop_command(cmd);
       answered_ = true;
       answered_cv_.notify_all();
     }
-  } else if (tracker_.on_realtime(cmd) == CommandVerdict::kAccepted) {
-    command_ = cmd;
-    command_time_ns_ = monotonic_ns();
+  } else {
+    const CommandVerdict v = tracker_.on_realtime(cmd);
+    if (v == CommandVerdict::kAccepted || v == CommandVerdict::kInvalid) {
+      command_ = v == CommandVerdict::kAccepted ? cmd : stop_command(cmd);
+      command_time_ns_ = monotonic_ns();
+    }
   }
 }
 
@@ -229,7 +242,7 @@ void SimNode::print_status(bool force) {
   }
   std::printf(
       "[bcnav-sim] t=%7.2fs tick=%-6llu published: scan %llu pose %llu camera %llu contact %llu "
-      "clock %llu | drive %llu (dup %llu stale %llu future %llu lost %llu resets %llu) | "
+      "clock %llu | drive %llu (dup %llu stale %llu future %llu invalid %llu lost %llu resets %llu) | "
       "x=%.2f y=%.2f yaw=%.1fdeg v=%.2f w=%.2f contacts=%llu\n",
       t, static_cast<unsigned long long>(sim_.tick()), static_cast<unsigned long long>(stats_.scans),
       static_cast<unsigned long long>(stats_.poses), static_cast<unsigned long long>(stats_.frames),
@@ -237,7 +250,7 @@ void SimNode::print_status(bool force) {
       static_cast<unsigned long long>(stats_.clock_samples),
       static_cast<unsigned long long>(cs.accepted), static_cast<unsigned long long>(cs.duplicates),
       static_cast<unsigned long long>(cs.stale), static_cast<unsigned long long>(cs.future),
-      static_cast<unsigned long long>(cs.lost), static_cast<unsigned long long>(cs.peer_resets),
+      static_cast<unsigned long long>(cs.invalid), static_cast<unsigned long long>(cs.lost), static_cast<unsigned long long>(cs.peer_resets),
       st.pose.x, st.pose.y, st.pose.yaw * 180.0 / M_PI, st.forward_mps, st.yaw_rate_rps,
       static_cast<unsigned long long>(sim_.contacts_total()));
   std::fflush(stdout);

@@ -56,9 +56,10 @@
 //   The cap also bounds how far a step can carry the robot into a wall before the error
 //   estimate sees it: 12 mm at 2.4 m/s. The worst penetration measured is 7.6 mm (the fast
 //   robot, 2.4 m/s, straight at a wall), 6 % of the 125 mm the tests allow.
-//   Simbody's own bookkeeping dominates the cost (about 13 us per force evaluation, 65 us per
-//   step; this model's forces are ~1 % of the profile), so what matters is the step count and
-//   how often the integrator is re-initialised.
+//   Simbody's own bookkeeping dominates the cost (40 to 65 us per step on the 2-core build
+//   machine, 5 force evaluations each; this model's forces are ~1 % of the profile), so what
+//   matters is the step count and how often the integrator is re-initialised (a new command
+//   costs about a quarter of a 50 ms period's work: tools/bench/physics_bench.cpp).
 //   The command and the setpoint ramp live outside the Simbody State, so when they change the
 //   integrator is re-initialised from its current state with the force cache invalidated;
 //   nothing else carries over between commands (a command equal to the last one changes
@@ -153,7 +154,6 @@ struct SetpointRamp {
   double t0 = 0.0;
   double duration = 0.0;  // 0: at the target from t0 on
 
-  Eigen::Vector2d target() const { return start + delta; }
   double end_time() const { return t0 + duration; }
   Eigen::Vector2d at(double t) const {
     if (duration <= 0.0 || t >= t0 + duration) {
@@ -449,6 +449,7 @@ struct RobotSim::Impl {
       integrator->initialize(state);
       needs_init = false;
     }
+    step_contacts.clear();  // (left over if the previous step threw)
     sample_contacts(integrator->getState());
     const double ramp_end = model.ramp().end_time();
     try {

@@ -52,6 +52,8 @@ struct RobotState {
 
 class RobotSim {
  public:
+  // The outline is copied. Throws std::invalid_argument naming the field of a config value
+  // out of range, or for a non-finite spawn pose.
   RobotSim(const Outline& outline, const RobotConfig& config, const Pose2& spawn);
   ~RobotSim();
   RobotSim(const RobotSim&) = delete;
@@ -74,7 +76,8 @@ class RobotSim {
   Eigen::Vector2d wheel_setpoints() const;
 
   // Contacts that began, lasted or ended during the last step(): one report per surface, with
-  // the deepest sample of the step (End reports carry the last point and normal, depth 0).
+  // the point, normal, depth and normal force of the step's deepest sample (taken at every
+  // integrator step); End reports carry the last point and normal, depth and force 0.
   const std::vector<ContactReport>& contacts() const;
   std::uint32_t contacts_total() const;  // contacts begun since construction or reset
 

@@ -21,7 +21,11 @@ bool intersect_segment(const OutlineSegment& seg, const Eigen::Vector2d& origin,
   const Eigen::Vector2d w = seg.a - origin;
   const double t = cross(w, e) / denom;
   const double s = cross(w, dir) / denom;
-  if (t <= 1e-9 || t > max_range || s < 0.0 || s > 1.0) return false;
+  // The segment's ends get a tolerance of 1e-9 of its length: a ray aimed at a corner where
+  // two walls meet must hit one of them, even when rounding puts the crossing a hair outside
+  // both (s = -1e-17 on one, 1 + 1e-17 on the other).
+  constexpr double kEndTol = 1e-9;
+  if (t <= 1e-9 || t > max_range || s < -kEndTol || s > 1.0 + kEndTol) return false;
   const double len = e.norm();
   Eigen::Vector2d n(-e.y() / len, e.x() / len);
   if (n.dot(dir) > 0.0) n = -n;
@@ -30,7 +34,7 @@ bool intersect_segment(const OutlineSegment& seg, const Eigen::Vector2d& origin,
   hit.normal = n;
   hit.surface_id = seg.surface_id;
   hit.texture = seg.texture;
-  hit.u_m = seg.u_offset_m + s * len;
+  hit.u_m = seg.u_offset_m + std::clamp(s, 0.0, 1.0) * len;
   hit.height = seg.height;
   return true;
 }

@@ -115,13 +115,16 @@ TEST(SimLockstep, CountsDuplicatesGapsAndAPeerRestart) {
     } else if (i == 40) {
       peer.send(tick - 1, 0.1, 0.0, session);  // stale: answers the previous tick
       peer.send(tick, 0.1, 0.0, session);
+    } else if (i == 50) {
+      peer.send(tick, std::nan(""), 0.0, session);  // answers, but the robot must stop
     } else {
       peer.send(tick, 0.1, 0.0, session);
     }
   }
   ASSERT_EQ(sim.wait(20s), 0) << test::read_file(log);
   const std::string json = test::read_file(stats);
-  EXPECT_EQ(json_int(json, "accepted"), 60) << json;
+  EXPECT_EQ(json_int(json, "accepted"), 59) << json;
+  EXPECT_EQ(json_int(json, "invalid"), 1) << json;
   EXPECT_EQ(json_int(json, "duplicates"), 1) << json;
   EXPECT_EQ(json_int(json, "lost"), 1) << json;
   EXPECT_EQ(json_int(json, "peer_resets"), 1) << json;

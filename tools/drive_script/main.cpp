@@ -87,7 +87,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     const double t = static_cast<double>(s.tick.header().stamp_ns()) * 1e-9;
-    if (t >= duration) {
+    const double period = static_cast<double>(s.tick.period_ns()) * 1e-9;
+    if (t + period >= duration - 1e-9) {
+      // The last period of the drive: stop the robot, answer and leave.
       peer.answer(s.tick.tick(), 0.0, 0.0, true);
       break;
     }

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace bcnav::sim {
 namespace {
 
@@ -73,6 +75,24 @@ TEST(CommandTracker, RealtimeAcceptsEveryNewSample) {
   EXPECT_EQ(t.on_realtime(cmd(0, 0)), CommandVerdict::kDuplicate);
   EXPECT_EQ(t.on_realtime(cmd(2, 0)), CommandVerdict::kAccepted);
   EXPECT_EQ(t.stats().lost, 1u);
+}
+
+}  // namespace
+}  // namespace bcnav::sim
+
+namespace bcnav::sim {
+namespace {
+
+TEST(CommandTracker, NonFiniteVelocitiesAreInvalid) {
+  CommandTracker t;
+  DriveInput c = cmd(0, 0);
+  c.linear_mps = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(t.on_lockstep(c, 0, false), CommandVerdict::kInvalid);
+  c = cmd(1, 1);
+  c.angular_rps = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(t.on_realtime(c), CommandVerdict::kInvalid);
+  EXPECT_EQ(t.stats().invalid, 2u);
+  EXPECT_EQ(t.stats().accepted, 0u);
 }
 
 }  // namespace
