@@ -113,6 +113,8 @@ SimNode::SimNode(Simulation& sim, const NodeConfig& config)
       static_cast<std::uint32_t>(sim_.config().laser.rays) > msg::LASER_SCAN_MAX_RAYS) {
     throw std::invalid_argument("laser rays must be in 1..1440");
   }
+  snapshot_.ranges.resize(static_cast<std::size_t>(sim_.config().laser.rays));
+  snapshot_.rgb.resize(sim_.camera().bytes());
   dds_ = std::make_unique<Dds>(config.domain, *this);
 }
 
@@ -137,8 +139,17 @@ void SimNode::on_command(const DriveInput& cmd) {
   }
 }
 
-void SimNode::publish_tick(std::int64_t stamp_ns) {
-  const RobotState st = sim_.state();
+void SimNode::sense(std::int64_t stamp_ns) {
+  snapshot_.stamp_ns = stamp_ns;
+  snapshot_.state = sim_.state();
+  sim_.scan(snapshot_.ranges);
+  snapshot_.has_frame = sim_.camera_due();
+  if (snapshot_.has_frame) sim_.render(snapshot_.rgb);
+}
+
+void SimNode::publish_tick(bool repeat) {
+  const std::int64_t stamp_ns = snapshot_.stamp_ns;
+  const RobotState& st = snapshot_.state;
   std::uint8_t published = 0;
   auto count_write = [this](bool ok, std::uint64_t& counter) {
     if (ok) {
@@ -157,7 +168,8 @@ void SimNode::publish_tick(std::int64_t stamp_ns) {
                     s.range_min_m(static_cast<float>(lc.range_min_m));
                     s.range_max_m(static_cast<float>(lc.range_max_m));
                     s.count(static_cast<std::uint32_t>(lc.rays));
-                    sim_.scan(std::span<float>(s.ranges_m().data(), static_cast<std::size_t>(lc.rays)));
+                    std::copy(snapshot_.ranges.begin(), snapshot_.ranges.end(),
+                              s.ranges_m().begin());
                   }),
                   stats_.scans)) {
     published |= msg::PUBLISHED_SCAN;
@@ -175,9 +187,9 @@ void SimNode::publish_tick(std::int64_t stamp_ns) {
     published |= msg::PUBLISHED_POSE;
   }
 
-  if (sim_.camera_due()) {
+  if (snapshot_.has_frame) {
     const CameraConfig& cc = sim_.camera().config();
-    // Rendered straight into the middleware's (loaned, shared-memory) sample: no extra copy.
+    // Copied into the middleware's loaned sample (shared memory with data-sharing).
     if (count_write(dds_->camera.publish([&](msg::CameraFrame& f) {
                       f.header().stamp_ns(stamp_ns);
                       f.hfov_rad(static_cast<float>(cc.hfov_rad));
@@ -186,14 +198,15 @@ void SimNode::publish_tick(std::int64_t stamp_ns) {
                       f.step_bytes(static_cast<std::uint16_t>(cc.width * 3));
                       f.encoding(msg::ENCODING_RGB8);
                       f.reserved(0);
-                      sim_.render(std::span<std::uint8_t>(f.data().data(), sim_.camera().bytes()));
+                      std::copy(snapshot_.rgb.begin(), snapshot_.rgb.end(), f.data().begin());
                     }),
                     stats_.frames)) {
       published |= msg::PUBLISHED_CAMERA;
     }
   }
 
-  for (const ContactReport& c : sim_.contacts()) {
+  // Contacts are events of the last period, delivered reliably: a repeat does not resend them.
+  for (const ContactReport& c : repeat ? std::span<const ContactReport>() : sim_.contacts()) {
     if (count_write(dds_->contact.publish([&](msg::Contact& m) {
                       m.header().stamp_ns(stamp_ns);
                       m.point_x_m(c.point.x());
@@ -272,7 +285,8 @@ void SimNode::run_lockstep(const std::atomic<bool>& stop) {
       current_tick_ = sim_.tick();
       answered_ = false;
     }
-    publish_tick(sim_.stamp_ns());
+    sense(sim_.stamp_ns());
+    publish_tick(/*repeat=*/false);
     ++stats_.ticks;
 
     DriveInput cmd;
@@ -294,7 +308,7 @@ void SimNode::run_lockstep(const std::atomic<bool>& stop) {
         if (now >= resend_at) {
           // A late joiner or a lost sample: republish this tick (same stamp, next seq).
           lock.unlock();
-          publish_tick(sim_.stamp_ns());
+          publish_tick(/*repeat=*/true);
           ++stats_.resends;
           lock.lock();
           resend_at = now + static_cast<std::int64_t>(config_.resend_after_s * 1e9);
@@ -326,7 +340,8 @@ void SimNode::run_realtime(const std::atomic<bool>& stop) {
   std::int64_t next = monotonic_ns();
   bool timed_out = true;  // no command yet
   while (!stop && !done()) {
-    publish_tick(monotonic_ns());
+    sense(monotonic_ns());
+    publish_tick(/*repeat=*/false);
     ++stats_.ticks;
 
     next += period;

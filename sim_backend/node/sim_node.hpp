@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "node/command_tracker.hpp"
 #include "simulation/simulation.hpp"
@@ -64,7 +65,12 @@ class SimNode {
 
   void run_lockstep(const std::atomic<bool>& stop);
   void run_realtime(const std::atomic<bool>& stop);
-  void publish_tick(std::int64_t stamp_ns);  // this tick's sensor samples, then SimTick
+  // Reads the sensors once for the current tick into snapshot_.
+  void sense(std::int64_t stamp_ns);
+  // Publishes snapshot_ (scan, pose, camera when due, and, unless `repeat`, the contacts of the
+  // last period), then SimTick. A repeat republishes the very same samples: sensing again
+  // would draw new sensor noise and break lockstep determinism.
+  void publish_tick(bool repeat);
   void on_command(const DriveInput& cmd);    // DDS listener thread
   void print_status(bool force);
   bool done() const;
@@ -74,6 +80,15 @@ class SimNode {
   std::uint32_t session_;
   std::unique_ptr<Dds> dds_;
   NodeStats stats_;
+
+  // The current tick's sensor readings, sized once at construction.
+  struct Snapshot {
+    std::int64_t stamp_ns = 0;
+    std::vector<float> ranges;
+    bool has_frame = false;
+    std::vector<std::uint8_t> rgb;
+    RobotState state;
+  } snapshot_;
   double next_print_s_ = 0.0;
 
   // Shared with the DDS listener thread.

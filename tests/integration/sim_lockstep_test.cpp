@@ -125,10 +125,13 @@ TEST(SimLockstep, CountsDuplicatesGapsAndAPeerRestart) {
   const std::string json = test::read_file(stats);
   EXPECT_EQ(json_int(json, "accepted"), 59) << json;
   EXPECT_EQ(json_int(json, "invalid"), 1) << json;
-  EXPECT_EQ(json_int(json, "duplicates"), 1) << json;
+  // The second answer to tick 10 is a duplicate if it arrives before the simulation moved on,
+  // stale if after (both are right; which one is a race). With the stale answer of tick 40
+  // there are exactly two refused answers. The unit tests pin each class exactly.
+  EXPECT_EQ(json_int(json, "duplicates") + json_int(json, "stale"), 2) << json;
+  EXPECT_GE(json_int(json, "stale"), 1) << json;
   EXPECT_EQ(json_int(json, "lost"), 1) << json;
   EXPECT_EQ(json_int(json, "peer_resets"), 1) << json;
-  EXPECT_EQ(json_int(json, "stale"), 1) << json;
   EXPECT_NE(test::read_file(log).find("controller restarted"), std::string::npos);
 }
 
@@ -147,6 +150,50 @@ TEST(SimLockstep, LateJoiningPeerIsServedByResend) {
     peer.answer(s.tick.tick(), 0.0, 0.0);
   }
   EXPECT_EQ(sim.wait(20s), 0) << test::read_file(log);
+}
+
+// Drives one lockstep run and returns a digest of everything the simulation published.
+// `slow`: answer a few ticks late, so the simulation republishes them (--resend-after 0.1).
+std::uint64_t lockstep_run_digest(int domain, const std::string& log, int seed, bool slow = false) {
+  tools::LockstepPeer peer({.domain = domain});
+  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--world", "train_pillars",
+                                 "--laser-noise", "0.01", "--camera-noise", "2", "--seed", std::to_string(seed),
+                                 "--duration", "6", "--resend-after", "0.1", "--stats", log + ".json",
+                                 "--quiet"},
+                   log);
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the raw sample bytes
+  auto mix = [&h](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  tools::TickSamples s;
+  for (int i = 0; i < 120; ++i) {
+    if (!peer.next(s, 20s)) return 0;
+    mix(s.scan.ranges_m().data(), s.scan.count() * sizeof(float));
+    const double pose[3] = {s.pose.x_m(), s.pose.y_m(), s.pose.yaw_rad()};
+    mix(pose, sizeof(pose));
+    if (s.has_camera) mix(s.camera.data().data(), 256 * 256 * 3);
+    if (slow && i % 40 == 5) std::this_thread::sleep_for(350ms);
+    // A drive that bumps into things: contacts are part of what must repeat.
+    peer.answer(s.tick.tick(), 1.0, (i / 20) % 2 == 0 ? 0.0 : 0.8);
+  }
+  if (sim.wait(20s) != 0) return 0;
+  return h;
+}
+
+TEST(SimLockstep, IsDeterministicForASeed) {
+  const std::uint64_t a = lockstep_run_digest(test::test_domain(7), temp_path("det_a.log"), 5);
+  const std::uint64_t b = lockstep_run_digest(test::test_domain(8), temp_path("det_b.log"), 5);
+  const std::uint64_t c = lockstep_run_digest(test::test_domain(9), temp_path("det_c.log"), 6);
+  ASSERT_NE(a, 0u) << test::read_file(temp_path("det_a.log"));
+  ASSERT_NE(c, 0u) << test::read_file(temp_path("det_c.log"));
+  EXPECT_EQ(a, b) << "two lockstep runs with the same seed and commands differ";
+  EXPECT_NE(a, c) << "the seed does not reach the sensor noise";
+  // Republished ticks carry the same samples: resends must not change the run.
+  const std::uint64_t d =
+      lockstep_run_digest(test::test_domain(10), temp_path("det_d.log"), 5, /*slow=*/true);
+  EXPECT_GE(json_int(test::read_file(temp_path("det_d.log") + ".json"), "resends"), 3);
+  EXPECT_EQ(a, d) << "a run with resends differs from one without";
 }
 
 TEST(SimRealtime, KeepsItsRateWithoutWaitingForAnybody) {
