@@ -20,7 +20,10 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(fuzz)
-# The sanitizer build runs the unit label only: skip the multi-process tests there.
+# The sanitizer build runs the unit label only: skip the multi-process, timing and allocation
+# tests there (sanitizers interpose the allocator and slow everything down).
 if(NOT BCNAV_SANITIZE)
+  add_subdirectory(alloc)
+  add_subdirectory(timing)
   add_subdirectory(integration)
 endif()

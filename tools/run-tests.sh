@@ -6,10 +6,10 @@ cd "$(dirname "$0")/.."
 tools/setup.sh
 tools/build.sh
 
-echo "== tests (unit, timing, alloc, fuzz) =="
-(cd build && ctest --output-on-failure -j 2 -LE integration)
-echo "== tests (integration: several processes over DDS, one at a time) =="
-(cd build && ctest --output-on-failure -L integration)
+echo "== tests: unit, alloc, fuzz (in parallel) =="
+(cd build && ctest --output-on-failure -j 2 -LE "integration|timing")
+echo "== tests: integration and timing (processes over DDS, wall-clock rates; one at a time) =="
+(cd build && ctest --output-on-failure -L "integration|timing")
 
 echo "== unit tests under ASan + UBSan =="
 BCNAV_BUILD_DIR=build-asan tools/build.sh -DBCNAV_SANITIZE=ON

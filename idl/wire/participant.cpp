@@ -1,9 +1,8 @@
 #include "wire/participant.hpp"
 
-#include <mutex>
-
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <mutex>
 
 #include "bcnav_msgs/ActivationsTypeObject.h"
 #include "bcnav_msgs/CameraFrameTypeObject.h"
@@ -72,8 +71,8 @@ dds::Topic& Participant::topic(const TopicSpec& spec, dds::TypeSupport type) {
       participant_->find_type(std::string(spec.type_name)).empty()) {
     throw std::runtime_error("cannot register DDS type " + std::string(spec.type_name));
   }
-  dds::Topic* t = participant_->create_topic(name, std::string(spec.type_name),
-                                             dds::TOPIC_QOS_DEFAULT);
+  dds::Topic* t =
+      participant_->create_topic(name, std::string(spec.type_name), dds::TOPIC_QOS_DEFAULT);
   if (t == nullptr) throw std::runtime_error("cannot create DDS topic " + name);
   return *t;
 }

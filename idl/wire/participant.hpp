@@ -8,12 +8,6 @@
 
 #include <atomic>
 #include <cstdint>
-#include <functional>
-#include <memory>
-#include <stdexcept>
-#include <string>
-#include <utility>
-
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -25,6 +19,11 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "wire/topics.hpp"
 
@@ -175,8 +174,7 @@ class Reader : public MatchCounter, private dds::DataReaderListener {
       reader->return_loan(data, infos);
     }
   }
-  void on_subscription_matched(dds::DataReader*,
-                               const dds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
     update(s.current_count, s.current_count_change);
   }
 

@@ -4,11 +4,10 @@
 
 #include <array>
 #include <cstdint>
-#include <optional>
-#include <string_view>
-
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <optional>
+#include <string_view>
 
 namespace bcnav::wire {
 
@@ -28,9 +27,9 @@ struct TopicSpec {
   std::string_view name;       // DDS topic name
   std::string_view type_name;  // fully qualified IDL type
   bool reliable;
-  bool transient_local;        // late joiners get the last `depth` samples
-  std::int32_t depth;          // KEEP_LAST depth
-  bool data_sharing;           // large plain samples: deliver through shared memory, loaned
+  bool transient_local;  // late joiners get the last `depth` samples
+  std::int32_t depth;    // KEEP_LAST depth
+  bool data_sharing;     // large plain samples: deliver through shared memory, loaned
 };
 
 inline constexpr std::array<TopicSpec, 8> kTopics{{

@@ -6,11 +6,16 @@ namespace bcnav::sim {
 
 const char* to_string(CommandVerdict v) {
   switch (v) {
-    case CommandVerdict::kAccepted: return "accepted";
-    case CommandVerdict::kDuplicate: return "duplicate";
-    case CommandVerdict::kStale: return "stale";
-    case CommandVerdict::kFuture: return "future";
-    case CommandVerdict::kInvalid: return "invalid";
+    case CommandVerdict::kAccepted:
+      return "accepted";
+    case CommandVerdict::kDuplicate:
+      return "duplicate";
+    case CommandVerdict::kStale:
+      return "stale";
+    case CommandVerdict::kFuture:
+      return "future";
+    case CommandVerdict::kInvalid:
+      return "invalid";
   }
   return "?";
 }

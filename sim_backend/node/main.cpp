@@ -1,12 +1,11 @@
 // bcnav-sim: the simulated robot as a DDS node.
 //   bcnav-sim --world NAME|FILE --clock lockstep|realtime --domain N --seed S
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "node/sim_node.hpp"
 #include "world/world_loader.hpp"
@@ -15,7 +14,9 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
 
 void install_signal_handlers() {
   struct sigaction sa {};
@@ -46,8 +47,7 @@ void write_stats_json(const std::string& path, const bcnav::sim::NodeStats& s,
       << "  \"contacts_total\": " << s.contacts_total << ",\n"
       << "  \"commands\": {\"received\": " << c.received << ", \"accepted\": " << c.accepted
       << ", \"duplicates\": " << c.duplicates << ", \"stale\": " << c.stale
-      << ", \"future\": " << c.future << ", \"invalid\": " << c.invalid
-      << ", \"lost\": " << c.lost
+      << ", \"future\": " << c.future << ", \"invalid\": " << c.invalid << ", \"lost\": " << c.lost
       << ", \"peer_resets\": " << c.peer_resets << "}\n"
       << "}\n";
 }
@@ -71,7 +71,9 @@ int main(int argc, char** argv) {
   app.add_option("--clock", clock, "lockstep | realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->capture_default_str();
-  app.add_option("--domain", nc.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--domain", nc.domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
   app.add_option("--seed", sc.seed, "seed of the sensor noise")->capture_default_str();
   app.add_option("--rate", sc.rate_hz, "control period rate, Hz (scan, pose, clock)")
       ->check(CLI::Range(1.0, 1000.0))
@@ -79,15 +81,24 @@ int main(int argc, char** argv) {
   app.add_option("--camera-rate", camera_rate, "camera rate, Hz (divides --rate)")
       ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();
-  app.add_option("--laser-rays", sc.laser.rays, "rays over 360 deg")->check(CLI::Range(1, 1440))->capture_default_str();
-  app.add_option("--laser-range", sc.laser.range_max_m, "laser maximum range, m")->capture_default_str();
-  app.add_option("--laser-noise", sc.laser.noise_std_m, "laser range noise std, m")->capture_default_str();
-  app.add_option("--camera-width", sc.camera.width, "image width")->check(CLI::Range(8, 256))->capture_default_str();
-  app.add_option("--camera-height", sc.camera.height, "image height")->check(CLI::Range(8, 256))->capture_default_str();
+  app.add_option("--laser-rays", sc.laser.rays, "rays over 360 deg")
+      ->check(CLI::Range(1, 1440))
+      ->capture_default_str();
+  app.add_option("--laser-range", sc.laser.range_max_m, "laser maximum range, m")
+      ->capture_default_str();
+  app.add_option("--laser-noise", sc.laser.noise_std_m, "laser range noise std, m")
+      ->capture_default_str();
+  app.add_option("--camera-width", sc.camera.width, "image width")
+      ->check(CLI::Range(8, 256))
+      ->capture_default_str();
+  app.add_option("--camera-height", sc.camera.height, "image height")
+      ->check(CLI::Range(8, 256))
+      ->capture_default_str();
   app.add_option("--hfov-deg", hfov_deg, "camera horizontal field of view, deg")
       ->check(CLI::Range(10.0, 170.0))
       ->capture_default_str();
-  app.add_option("--camera-noise", sc.camera.noise_std, "pixel noise std (8-bit units)")->capture_default_str();
+  app.add_option("--camera-noise", sc.camera.noise_std, "pixel noise std (8-bit units)")
+      ->capture_default_str();
   app.add_option("--duration", nc.duration_s, "simulated seconds to run (0 = until SIGINT/SIGTERM)")
       ->capture_default_str();
   app.add_option("--print-every", nc.print_every_s, "simulated seconds between status lines")
@@ -120,20 +131,21 @@ int main(int argc, char** argv) {
   try {
     Simulation sim(sc);
     SimNode node(sim, nc);
-    std::printf("[bcnav-sim] world %s (%s), clock %s, domain %d, %.0f Hz, camera %dx%d at %.1f Hz, "
-                "laser %d rays\n",
-                sim.world().name.c_str(), sim.world().source_path.c_str(), clock.c_str(),
-                nc.domain, sc.rate_hz, sc.camera.width, sc.camera.height, camera_rate,
-                sc.laser.rays);
+    std::printf(
+        "[bcnav-sim] world %s (%s), clock %s, domain %d, %.0f Hz, camera %dx%d at %.1f Hz, "
+        "laser %d rays\n",
+        sim.world().name.c_str(), sim.world().source_path.c_str(), clock.c_str(), nc.domain,
+        sc.rate_hz, sc.camera.width, sc.camera.height, camera_rate, sc.laser.rays);
     std::fflush(stdout);
     const NodeStats stats = node.run(g_stop);
-    std::printf("[bcnav-sim] stopped after %llu ticks, %.2f s simulated in %.2f s wall (x%.1f); "
-                "%llu resends, %llu overruns, %llu failed writes\n",
-                static_cast<unsigned long long>(stats.ticks), stats.sim_s, stats.wall_s,
-                stats.wall_s > 0 ? stats.sim_s / stats.wall_s : 0.0,
-                static_cast<unsigned long long>(stats.resends),
-                static_cast<unsigned long long>(stats.overruns),
-                static_cast<unsigned long long>(stats.failed_writes));
+    std::printf(
+        "[bcnav-sim] stopped after %llu ticks, %.2f s simulated in %.2f s wall (x%.1f); "
+        "%llu resends, %llu overruns, %llu failed writes\n",
+        static_cast<unsigned long long>(stats.ticks), stats.sim_s, stats.wall_s,
+        stats.wall_s > 0 ? stats.sim_s / stats.wall_s : 0.0,
+        static_cast<unsigned long long>(stats.resends),
+        static_cast<unsigned long long>(stats.overruns),
+        static_cast<unsigned long long>(stats.failed_writes));
     if (!stats_path.empty()) write_stats_json(stats_path, stats, sim, nc);
   } catch (const WorldError& e) {
     std::fprintf(stderr, "bcnav-sim: bad world: %s\n", e.what());

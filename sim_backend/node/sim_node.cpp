@@ -62,9 +62,12 @@ DriveInput stop_command(const DriveInput& bad) {
 
 std::uint8_t contact_phase(ContactPhase p) {
   switch (p) {
-    case ContactPhase::kBegin: return msg::CONTACT_BEGIN;
-    case ContactPhase::kOngoing: return msg::CONTACT_ONGOING;
-    case ContactPhase::kEnd: return msg::CONTACT_END;
+    case ContactPhase::kBegin:
+      return msg::CONTACT_BEGIN;
+    case ContactPhase::kOngoing:
+      return msg::CONTACT_ONGOING;
+    case ContactPhase::kEnd:
+      return msg::CONTACT_END;
   }
   return 0;
 }
@@ -161,28 +164,27 @@ void SimNode::publish_tick(bool repeat) {
   };
 
   if (count_write(dds_->scan.publish([&](msg::LaserScan& s) {
-                    const LaserConfig& lc = sim_.laser().config();
-                    s.header().stamp_ns(stamp_ns);
-                    s.angle_min_rad(0.0f);
-                    s.angle_increment_rad(static_cast<float>(sim_.laser().angle_increment()));
-                    s.range_min_m(static_cast<float>(lc.range_min_m));
-                    s.range_max_m(static_cast<float>(lc.range_max_m));
-                    s.count(static_cast<std::uint32_t>(lc.rays));
-                    std::copy(snapshot_.ranges.begin(), snapshot_.ranges.end(),
-                              s.ranges_m().begin());
-                  }),
+        const LaserConfig& lc = sim_.laser().config();
+        s.header().stamp_ns(stamp_ns);
+        s.angle_min_rad(0.0f);
+        s.angle_increment_rad(static_cast<float>(sim_.laser().angle_increment()));
+        s.range_min_m(static_cast<float>(lc.range_min_m));
+        s.range_max_m(static_cast<float>(lc.range_max_m));
+        s.count(static_cast<std::uint32_t>(lc.rays));
+        std::copy(snapshot_.ranges.begin(), snapshot_.ranges.end(), s.ranges_m().begin());
+      }),
                   stats_.scans)) {
     published |= msg::PUBLISHED_SCAN;
   }
 
   if (count_write(dds_->pose.publish([&](msg::Pose2D& p) {
-                    p.header().stamp_ns(stamp_ns);
-                    p.x_m(st.pose.x);
-                    p.y_m(st.pose.y);
-                    p.yaw_rad(st.pose.yaw);
-                    p.forward_mps(st.forward_mps);
-                    p.yaw_rate_rps(st.yaw_rate_rps);
-                  }),
+        p.header().stamp_ns(stamp_ns);
+        p.x_m(st.pose.x);
+        p.y_m(st.pose.y);
+        p.yaw_rad(st.pose.yaw);
+        p.forward_mps(st.forward_mps);
+        p.yaw_rate_rps(st.yaw_rate_rps);
+      }),
                   stats_.poses)) {
     published |= msg::PUBLISHED_POSE;
   }
@@ -191,15 +193,15 @@ void SimNode::publish_tick(bool repeat) {
     const CameraConfig& cc = sim_.camera().config();
     // Copied into the middleware's loaned sample (shared memory with data-sharing).
     if (count_write(dds_->camera.publish([&](msg::CameraFrame& f) {
-                      f.header().stamp_ns(stamp_ns);
-                      f.hfov_rad(static_cast<float>(cc.hfov_rad));
-                      f.width(static_cast<std::uint16_t>(cc.width));
-                      f.height(static_cast<std::uint16_t>(cc.height));
-                      f.step_bytes(static_cast<std::uint16_t>(cc.width * 3));
-                      f.encoding(msg::ENCODING_RGB8);
-                      f.reserved(0);
-                      std::copy(snapshot_.rgb.begin(), snapshot_.rgb.end(), f.data().begin());
-                    }),
+          f.header().stamp_ns(stamp_ns);
+          f.hfov_rad(static_cast<float>(cc.hfov_rad));
+          f.width(static_cast<std::uint16_t>(cc.width));
+          f.height(static_cast<std::uint16_t>(cc.height));
+          f.step_bytes(static_cast<std::uint16_t>(cc.width * 3));
+          f.encoding(msg::ENCODING_RGB8);
+          f.reserved(0);
+          std::copy(snapshot_.rgb.begin(), snapshot_.rgb.end(), f.data().begin());
+        }),
                     stats_.frames)) {
       published |= msg::PUBLISHED_CAMERA;
     }
@@ -208,17 +210,17 @@ void SimNode::publish_tick(bool repeat) {
   // Contacts are events of the last period, delivered reliably: a repeat does not resend them.
   for (const ContactReport& c : repeat ? std::span<const ContactReport>() : sim_.contacts()) {
     if (count_write(dds_->contact.publish([&](msg::Contact& m) {
-                      m.header().stamp_ns(stamp_ns);
-                      m.point_x_m(c.point.x());
-                      m.point_y_m(c.point.y());
-                      m.normal_x(c.normal.x());
-                      m.normal_y(c.normal.y());
-                      m.depth_m(c.depth_m);
-                      m.force_n(c.force_n);
-                      m.surface_id(c.surface_id);
-                      m.contacts_total(sim_.contacts_total());
-                      m.phase(contact_phase(c.phase));
-                    }),
+          m.header().stamp_ns(stamp_ns);
+          m.point_x_m(c.point.x());
+          m.point_y_m(c.point.y());
+          m.normal_x(c.normal.x());
+          m.normal_y(c.normal.y());
+          m.depth_m(c.depth_m);
+          m.force_n(c.force_n);
+          m.surface_id(c.surface_id);
+          m.contacts_total(sim_.contacts_total());
+          m.phase(contact_phase(c.phase));
+        }),
                     stats_.contact_samples)) {
       published |= msg::PUBLISHED_CONTACT;
     }
@@ -226,14 +228,14 @@ void SimNode::publish_tick(bool repeat) {
   stats_.contacts_total = sim_.contacts_total();
 
   count_write(dds_->clock.publish([&](msg::SimTick& t) {
-                t.header().stamp_ns(stamp_ns);
-                t.tick(sim_.tick());
-                t.period_ns(sim_.period_ns());
-                t.session(session_);
-                t.clock_mode(config_.clock == ClockMode::kLockstep ? msg::CLOCK_MODE_LOCKSTEP
-                                                                   : msg::CLOCK_MODE_REALTIME);
-                t.published(published);
-              }),
+    t.header().stamp_ns(stamp_ns);
+    t.tick(sim_.tick());
+    t.period_ns(sim_.period_ns());
+    t.session(session_);
+    t.clock_mode(config_.clock == ClockMode::kLockstep ? msg::CLOCK_MODE_LOCKSTEP
+                                                       : msg::CLOCK_MODE_REALTIME);
+    t.published(published);
+  }),
               stats_.clock_samples);
 }
 
@@ -255,26 +257,30 @@ void SimNode::print_status(bool force) {
   }
   std::printf(
       "[bcnav-sim] t=%7.2fs tick=%-6llu published: scan %llu pose %llu camera %llu contact %llu "
-      "clock %llu | drive %llu (dup %llu stale %llu future %llu invalid %llu lost %llu resets %llu) | "
+      "clock %llu | drive %llu (dup %llu stale %llu future %llu invalid %llu lost %llu resets "
+      "%llu) | "
       "x=%.2f y=%.2f yaw=%.1fdeg v=%.2f w=%.2f contacts=%llu\n",
-      t, static_cast<unsigned long long>(sim_.tick()), static_cast<unsigned long long>(stats_.scans),
-      static_cast<unsigned long long>(stats_.poses), static_cast<unsigned long long>(stats_.frames),
+      t, static_cast<unsigned long long>(sim_.tick()),
+      static_cast<unsigned long long>(stats_.scans), static_cast<unsigned long long>(stats_.poses),
+      static_cast<unsigned long long>(stats_.frames),
       static_cast<unsigned long long>(stats_.contact_samples),
       static_cast<unsigned long long>(stats_.clock_samples),
       static_cast<unsigned long long>(cs.accepted), static_cast<unsigned long long>(cs.duplicates),
       static_cast<unsigned long long>(cs.stale), static_cast<unsigned long long>(cs.future),
-      static_cast<unsigned long long>(cs.invalid), static_cast<unsigned long long>(cs.lost), static_cast<unsigned long long>(cs.peer_resets),
-      st.pose.x, st.pose.y, st.pose.yaw * 180.0 / M_PI, st.forward_mps, st.yaw_rate_rps,
+      static_cast<unsigned long long>(cs.invalid), static_cast<unsigned long long>(cs.lost),
+      static_cast<unsigned long long>(cs.peer_resets), st.pose.x, st.pose.y,
+      st.pose.yaw * 180.0 / M_PI, st.forward_mps, st.yaw_rate_rps,
       static_cast<unsigned long long>(sim_.contacts_total()));
   std::fflush(stdout);
 }
 
 void SimNode::run_lockstep(const std::atomic<bool>& stop) {
   // Give discovery a moment so tick 0 is not published into the void; resends cover the rest.
-  const std::int64_t wait_until = monotonic_ns() + static_cast<std::int64_t>(config_.peer_wait_s * 1e9);
+  const std::int64_t wait_until =
+      monotonic_ns() + static_cast<std::int64_t>(config_.peer_wait_s * 1e9);
   while (!stop && monotonic_ns() < wait_until &&
-         (dds_->drive.current() == 0 || dds_->clock.current() == 0 ||
-          dds_->scan.current() == 0 || dds_->pose.current() == 0)) {
+         (dds_->drive.current() == 0 || dds_->clock.current() == 0 || dds_->scan.current() == 0 ||
+          dds_->pose.current() == 0)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 
@@ -315,10 +321,11 @@ void SimNode::run_lockstep(const std::atomic<bool>& stop) {
         }
         if (now - last_warning > 5'000'000'000LL) {
           last_warning = now;
-          std::printf("[bcnav-sim] lockstep: waiting for a drive command answering tick %llu (%s)\n",
-                      static_cast<unsigned long long>(current_tick_),
-                      peers == 0 ? (peer_seen ? "controller lost" : "no controller yet")
-                                 : "controller matched but silent");
+          std::printf(
+              "[bcnav-sim] lockstep: waiting for a drive command answering tick %llu (%s)\n",
+              static_cast<unsigned long long>(current_tick_),
+              peers == 0 ? (peer_seen ? "controller lost" : "no controller yet")
+                         : "controller matched but silent");
           std::fflush(stdout);
         }
       }

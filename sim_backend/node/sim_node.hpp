@@ -25,11 +25,11 @@ const char* to_string(ClockMode mode);
 struct NodeConfig {
   int domain = 0;
   ClockMode clock = ClockMode::kLockstep;
-  double duration_s = 0.0;          // simulated seconds to run; 0 = until stopped
-  double print_every_s = 1.0;       // simulated seconds between status lines; 0 = quiet
-  double resend_after_s = 1.0;      // lockstep: republish an unanswered tick after this long
-  double command_timeout_s = 0.5;   // realtime: stop the robot without a fresher command
-  double peer_wait_s = 2.0;         // lockstep: wait this long for readers before tick 0
+  double duration_s = 0.0;         // simulated seconds to run; 0 = until stopped
+  double print_every_s = 1.0;      // simulated seconds between status lines; 0 = quiet
+  double resend_after_s = 1.0;     // lockstep: republish an unanswered tick after this long
+  double command_timeout_s = 0.5;  // realtime: stop the robot without a fresher command
+  double peer_wait_s = 2.0;        // lockstep: wait this long for readers before tick 0
 };
 
 struct NodeStats {
@@ -44,7 +44,7 @@ struct NodeStats {
   std::uint64_t overruns = 0;         // realtime: periods whose deadline had already passed
   std::uint64_t skipped_periods = 0;  // realtime: periods skipped to catch up
   std::uint64_t failed_writes = 0;
-  std::uint64_t command_timeouts = 0; // realtime: times the watchdog stopped the robot
+  std::uint64_t command_timeouts = 0;  // realtime: times the watchdog stopped the robot
   CommandStats commands;
   double sim_s = 0.0;
   double wall_s = 0.0;
@@ -71,7 +71,7 @@ class SimNode {
   // last period), then SimTick. A repeat republishes the very same samples: sensing again
   // would draw new sensor noise and break lockstep determinism.
   void publish_tick(bool repeat);
-  void on_command(const DriveInput& cmd);    // DDS listener thread
+  void on_command(const DriveInput& cmd);  // DDS listener thread
   void print_status(bool force);
   bool done() const;
 
@@ -97,7 +97,7 @@ class SimNode {
   CommandTracker tracker_;
   std::uint64_t current_tick_ = 0;
   bool answered_ = false;
-  DriveInput command_;               // lockstep: the answer; realtime: the newest
+  DriveInput command_;                 // lockstep: the answer; realtime: the newest
   std::int64_t command_time_ns_ = -1;  // realtime: CLOCK_MONOTONIC receive time
 };
 

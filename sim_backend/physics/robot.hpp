@@ -2,11 +2,10 @@
 // compliant contact against the world's outline. Simbody stays behind this interface.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "world/outline.hpp"
 
@@ -15,16 +14,16 @@ namespace bcnav::sim {
 struct RobotConfig {
   double radius_m = 0.25;
   double mass_kg = 10.0;
-  double wheel_base_m = 0.40;          // distance between the two drive wheels
+  double wheel_base_m = 0.40;  // distance between the two drive wheels
   double wheel_radius_m = 0.05;
-  double max_wheel_speed_mps = 1.2;    // rim speed limit of each wheel (top speed 1.2 m/s)
-  double max_wheel_accel_mps2 = 2.0;   // rim acceleration limit of each wheel's setpoint
-  double max_wheel_torque_nm = 1.5;    // motor torque limit per wheel
-  double contact_stiffness_npm = 2e5;  // compliant contact: normal force per metre of depth
-  double contact_damping = 3.0;        // Hunt-Crossley dissipation, s/m (see robot.cpp)
-  double contact_friction = 0.4;       // Coulomb coefficient along the contact tangent
-  double wheel_servo_gain_nspm = 300.0;  // motor velocity servo: traction N per m/s of error
-  double tyre_friction = 0.8;            // Coulomb limit of the tyre forces (x wheel load)
+  double max_wheel_speed_mps = 1.2;       // rim speed limit of each wheel (top speed 1.2 m/s)
+  double max_wheel_accel_mps2 = 2.0;      // rim acceleration limit of each wheel's setpoint
+  double max_wheel_torque_nm = 1.5;       // motor torque limit per wheel
+  double contact_stiffness_npm = 2e5;     // compliant contact: normal force per metre of depth
+  double contact_damping = 3.0;           // Hunt-Crossley dissipation, s/m (see robot.cpp)
+  double contact_friction = 0.4;          // Coulomb coefficient along the contact tangent
+  double wheel_servo_gain_nspm = 300.0;   // motor velocity servo: traction N per m/s of error
+  double tyre_friction = 0.8;             // Coulomb limit of the tyre forces (x wheel load)
   double friction_slip_speed_mps = 0.02;  // regularisation of tyre and contact friction
   double integrator_accuracy = 1e-5;      // Runge-Kutta-Merson relative error per step
   double integrator_max_step_s = 0.005;   // longest integrator step (see robot.cpp)
@@ -43,10 +42,10 @@ struct ContactReport {
 
 struct RobotState {
   Pose2 pose;
-  double forward_mps = 0.0;   // velocity along the heading
-  double lateral_mps = 0.0;   // sideways slip velocity
+  double forward_mps = 0.0;  // velocity along the heading
+  double lateral_mps = 0.0;  // sideways slip velocity
   double yaw_rate_rps = 0.0;
-  double wheel_left_mps = 0.0;   // rim speeds
+  double wheel_left_mps = 0.0;  // rim speeds
   double wheel_right_mps = 0.0;
 };
 

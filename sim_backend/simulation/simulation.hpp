@@ -18,11 +18,11 @@
 namespace bcnav::sim {
 
 struct SimConfig {
-  std::string world;          // built-in name or file; empty = the default world
-  int spawn = 0;              // index into the world's spawn poses
-  double rate_hz = 20.0;      // control period = physics step = scan/pose rate
-  int camera_every = 2;       // a camera frame every N ticks (10 Hz at 20 Hz)
-  std::uint32_t seed = 1;     // sensor noise seeds derive from it
+  std::string world;       // built-in name or file; empty = the default world
+  int spawn = 0;           // index into the world's spawn poses
+  double rate_hz = 20.0;   // control period = physics step = scan/pose rate
+  int camera_every = 2;    // a camera frame every N ticks (10 Hz at 20 Hz)
+  std::uint32_t seed = 1;  // sensor noise seeds derive from it
   LaserConfig laser;
   CameraConfig camera;
   RobotConfig robot;
@@ -35,7 +35,9 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   // The drive command for the next period(s).
-  void command(double linear_mps, double angular_rps) { robot_.set_command(linear_mps, angular_rps); }
+  void command(double linear_mps, double angular_rps) {
+    robot_.set_command(linear_mps, angular_rps);
+  }
   // Advances one control period; tick() grows by one.
   void advance();
 

@@ -123,8 +123,8 @@ std::optional<RayHit> cast_ray(const Outline& outline, const Eigen::Vector2d& or
   return best;
 }
 
-void cast_ray_all(const Outline& outline, const Eigen::Vector2d& origin,
-                  const Eigen::Vector2d& dir, double max_range, std::vector<RayHit>& hits) {
+void cast_ray_all(const Outline& outline, const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,
+                  double max_range, std::vector<RayHit>& hits) {
   hits.clear();
   RayHit hit;
   for (const OutlineSegment& s : outline.segments) {

@@ -3,11 +3,10 @@
 // circles. Each primitive keeps its height, so a low box is hit only by rays below its top.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "world/world.hpp"
 
@@ -56,8 +55,8 @@ std::optional<RayHit> cast_ray(const Outline& outline, const Eigen::Vector2d& or
 
 // Every intersection along the ray up to max_range, nearest first, appended to `hits` (which is
 // cleared first). The camera uses this to see over low obstacles.
-void cast_ray_all(const Outline& outline, const Eigen::Vector2d& origin,
-                  const Eigen::Vector2d& dir, double max_range, std::vector<RayHit>& hits);
+void cast_ray_all(const Outline& outline, const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,
+                  double max_range, std::vector<RayHit>& hits);
 
 struct Proximity {
   double distance = 0.0;   // from the query point to the closest point of the primitive

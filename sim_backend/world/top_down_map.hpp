@@ -1,9 +1,8 @@
 // A top-down picture of a world: floor, walls, obstacles, spawn poses, and optionally a path.
 #pragma once
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "world/world.hpp"
 

@@ -6,11 +6,10 @@
 // World frame: +x East, +y North, z up, metres; yaw counter-clockwise from +x, radians.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "world/texture.hpp"
 
@@ -82,7 +81,7 @@ struct World {
   TextureId ceiling_texture = 0;
   double ceiling_height = 2.5;
   Lighting lighting;
-  std::vector<Pose2> spawns;  // at least one
+  std::vector<Pose2> spawns;   // at least one
   double robot_radius = 0.25;  // radius of the robot disk the spawns were checked against
 
   // Axis-aligned bounds of all geometry: min x, min y, max x, max y.

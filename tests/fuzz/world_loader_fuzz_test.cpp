@@ -32,37 +32,75 @@ std::string read(const std::string& path) {
 // Small, structure-aware damage: YAML punctuation, numbers, whole lines.
 std::string mutate(const std::string& text, std::mt19937& rng) {
   std::string s = text;
-  auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % std::max<std::size_t>(n, 1)); };
-  static const std::vector<std::string> tokens = {
-      "{", "}", "[", "]", ":", ",", "-", "\n", " ", "#", "'", "\"", "&a", "*a", "!!str",
-      "0", "-1", "1e308", "nan", ".inf", "-.inf", "0.0", "99", "null", "~", "yes", "\t",
-      "kind: image", "file: missing.png", "texture: nope", "height: 0", "radius: -1"};
+  auto pick = [&](std::size_t n) {
+    return static_cast<std::size_t>(rng() % std::max<std::size_t>(n, 1));
+  };
+  static const std::vector<std::string> tokens = {"{",
+                                                  "}",
+                                                  "[",
+                                                  "]",
+                                                  ":",
+                                                  ",",
+                                                  "-",
+                                                  "\n",
+                                                  " ",
+                                                  "#",
+                                                  "'",
+                                                  "\"",
+                                                  "&a",
+                                                  "*a",
+                                                  "!!str",
+                                                  "0",
+                                                  "-1",
+                                                  "1e308",
+                                                  "nan",
+                                                  ".inf",
+                                                  "-.inf",
+                                                  "0.0",
+                                                  "99",
+                                                  "null",
+                                                  "~",
+                                                  "yes",
+                                                  "\t",
+                                                  "kind: image",
+                                                  "file: missing.png",
+                                                  "texture: nope",
+                                                  "height: 0",
+                                                  "radius: -1"};
   const int edits = 1 + static_cast<int>(rng() % 4);
   for (int e = 0; e < edits && !s.empty(); ++e) {
     switch (rng() % 7) {
-      case 0: s[pick(s.size())] = static_cast<char>(rng() % 128); break;         // flip a byte
-      case 1: s.erase(pick(s.size()), 1 + pick(8)); break;                        // delete
-      case 2: s.insert(pick(s.size()), tokens[pick(tokens.size())]); break;       // insert token
-      case 3: {                                                                   // duplicate a line
+      case 0:
+        s[pick(s.size())] = static_cast<char>(rng() % 128);
+        break;  // flip a byte
+      case 1:
+        s.erase(pick(s.size()), 1 + pick(8));
+        break;  // delete
+      case 2:
+        s.insert(pick(s.size()), tokens[pick(tokens.size())]);
+        break;   // insert token
+      case 3: {  // duplicate a line
         const std::size_t a = s.rfind('\n', pick(s.size()));
         const std::size_t start = a == std::string::npos ? 0 : a + 1;
         const std::size_t end = s.find('\n', start);
         if (end != std::string::npos) s.insert(start, s.substr(start, end - start + 1));
         break;
       }
-      case 4: {                                                                   // drop a line
+      case 4: {  // drop a line
         const std::size_t a = s.rfind('\n', pick(s.size()));
         const std::size_t start = a == std::string::npos ? 0 : a + 1;
         const std::size_t end = s.find('\n', start);
         s.erase(start, end == std::string::npos ? std::string::npos : end - start + 1);
         break;
       }
-      case 5: {                                                                   // change a number
+      case 5: {  // change a number
         const std::size_t p = s.find_first_of("0123456789", pick(s.size()));
         if (p != std::string::npos) s[p] = static_cast<char>('0' + rng() % 10);
         break;
       }
-      default: s.resize(pick(s.size())); break;                                   // truncate
+      default:
+        s.resize(pick(s.size()));
+        break;  // truncate
     }
   }
   return s;
@@ -77,7 +115,7 @@ TEST(WorldLoaderFuzz, DamagedWorldFilesLoadOrFailWithFileAndLine) {
     const std::string original = read(path);
     ASSERT_FALSE(original.empty()) << path;
     const int lines = static_cast<int>(std::count(original.begin(), original.end(), '\n')) + 64;
-    std::mt19937 rng(static_cast<std::uint32_t>(std::hash<std::string>{}(name) & 0xffffffffu));
+    std::mt19937 rng(static_cast<std::uint32_t>(std::hash<std::string>{}(name)&0xffffffffu));
     for (int i = 0; i < n; ++i) {
       const std::string damaged = mutate(original, rng);
       try {
@@ -92,7 +130,8 @@ TEST(WorldLoaderFuzz, DamagedWorldFilesLoadOrFailWithFileAndLine) {
         EXPECT_FALSE(e.reason().empty()) << name << " iteration " << i;
       } catch (const std::exception& e) {
         ADD_FAILURE() << name << " iteration " << i << ": not a WorldError: " << e.what()
-                      << "\n--- input ---\n" << damaged;
+                      << "\n--- input ---\n"
+                      << damaged;
       }
     }
   }

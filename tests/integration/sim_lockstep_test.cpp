@@ -2,8 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <regex>
 #include <string>
 
 #include "support/child_process.hpp"
@@ -15,19 +13,8 @@ namespace {
 using namespace std::chrono_literals;
 using test::ChildProcess;
 
-std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("bcnav_it_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
-
-// Reads an integer field `"key": N` from the simulation's stats JSON.
-long long json_int(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\": ([0-9]+)");
-  std::smatch m;
-  if (!std::regex_search(json, m, re)) return -1;
-  return std::stoll(m[1].str());
-}
+using test::json_int;
+using test::temp_path;
 
 TEST(SimLockstep, ExchangesTicksInOrderWithoutSkipping) {
   const int domain = test::test_domain(1);
@@ -35,9 +22,9 @@ TEST(SimLockstep, ExchangesTicksInOrderWithoutSkipping) {
   const std::string stats = temp_path("lockstep_stats.json");
   const std::string log = temp_path("lockstep_sim.log");
   tools::LockstepPeer peer({.domain = domain});
-  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--clock", "lockstep",
-                                 "--duration", std::to_string(kTicks * 0.05), "--stats", stats,
-                                 "--print-every", "5"},
+  ChildProcess sim("bcnav-sim",
+                   {"--domain", std::to_string(domain), "--clock", "lockstep", "--duration",
+                    std::to_string(kTicks * 0.05), "--stats", stats, "--print-every", "5"},
                    log);
 
   tools::TickSamples s;
@@ -96,9 +83,9 @@ TEST(SimLockstep, CountsDuplicatesGapsAndAPeerRestart) {
   const std::string stats = temp_path("faults_stats.json");
   const std::string log = temp_path("faults_sim.log");
   tools::LockstepPeer peer({.domain = domain, .session = 1111, .want_camera = false});
-  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--duration", "3",
-                                 "--stats", stats, "--quiet"},
-                   log);
+  ChildProcess sim(
+      "bcnav-sim",
+      {"--domain", std::to_string(domain), "--duration", "3", "--stats", stats, "--quiet"}, log);
   tools::TickSamples s;
   std::uint32_t session = 1111;
   for (int i = 0; i < 60; ++i) {
@@ -138,8 +125,9 @@ TEST(SimLockstep, CountsDuplicatesGapsAndAPeerRestart) {
 TEST(SimLockstep, LateJoiningPeerIsServedByResend) {
   const int domain = test::test_domain(3);
   const std::string log = temp_path("late_sim.log");
-  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--duration", "1",
-                                 "--peer-wait", "0", "--resend-after", "0.3", "--quiet"},
+  ChildProcess sim("bcnav-sim",
+                   {"--domain", std::to_string(domain), "--duration", "1", "--peer-wait", "0",
+                    "--resend-after", "0.3", "--quiet"},
                    log);
   std::this_thread::sleep_for(1500ms);  // the simulation published tick 0 to nobody
   tools::LockstepPeer peer({.domain = domain, .want_camera = true});
@@ -156,10 +144,10 @@ TEST(SimLockstep, LateJoiningPeerIsServedByResend) {
 // `slow`: answer a few ticks late, so the simulation republishes them (--resend-after 0.1).
 std::uint64_t lockstep_run_digest(int domain, const std::string& log, int seed, bool slow = false) {
   tools::LockstepPeer peer({.domain = domain});
-  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--world", "train_pillars",
-                                 "--laser-noise", "0.01", "--camera-noise", "2", "--seed", std::to_string(seed),
-                                 "--duration", "6", "--resend-after", "0.1", "--stats", log + ".json",
-                                 "--quiet"},
+  ChildProcess sim("bcnav-sim",
+                   {"--domain", std::to_string(domain), "--world", "train_pillars", "--laser-noise",
+                    "0.01", "--camera-noise", "2", "--seed", std::to_string(seed), "--duration",
+                    "6", "--resend-after", "0.1", "--stats", log + ".json", "--quiet"},
                    log);
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the raw sample bytes
   auto mix = [&h](const void* p, std::size_t n) {
@@ -196,45 +184,11 @@ TEST(SimLockstep, IsDeterministicForASeed) {
   EXPECT_EQ(a, d) << "a run with resends differs from one without";
 }
 
-TEST(SimRealtime, KeepsItsRateWithoutWaitingForAnybody) {
-  const int domain = test::test_domain(4);
-  const std::string stats = temp_path("rt_stats.json");
-  const std::string log = temp_path("rt_sim.log");
-  tools::LockstepPeer peer({.domain = domain, .want_camera = true});
-  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--clock", "realtime",
-                                 "--duration", "4", "--stats", stats, "--quiet"},
-                   log);
-  // Never answer: real time must not wait. Count what arrives in a 2 s window.
-  tools::TickSamples s;
-  ASSERT_TRUE(peer.next(s, 20s)) << test::read_file(log);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto before = peer.stats();
-  std::int64_t last_stamp = s.tick.header().stamp_ns();
-  while (std::chrono::steady_clock::now() - t0 < 2s) {
-    if (peer.next(s, 1s)) {
-      EXPECT_GT(s.tick.header().stamp_ns(), last_stamp) << "stamps must increase";
-      last_stamp = s.tick.header().stamp_ns();
-    }
-  }
-  const double window = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto after = peer.stats();
-  const double scan_hz = static_cast<double>(after.scans - before.scans) / window;
-  const double frame_hz = static_cast<double>(after.frames - before.frames) / window;
-  // Wide bands: the machine is shared. 20 Hz and 10 Hz nominal.
-  EXPECT_NEAR(scan_hz, 20.0, 3.0);
-  EXPECT_NEAR(frame_hz, 10.0, 2.0);
-  ASSERT_EQ(sim.wait(20s), 0) << test::read_file(log);
-  const std::string json = test::read_file(stats);
-  EXPECT_EQ(json_int(json, "accepted"), 0) << json;
-  EXPECT_GE(json_int(json, "ticks"), 76) << json;  // 4 s at 20 Hz, minus start-up slack
-}
-
 TEST(SimNode, StopsCleanlyOnSigterm) {
   const int domain = test::test_domain(5);
   const std::string log = temp_path("sigterm_sim.log");
-  ChildProcess sim("bcnav-sim", {"--domain", std::to_string(domain), "--clock", "realtime",
-                                 "--quiet"},
-                   log);
+  ChildProcess sim("bcnav-sim",
+                   {"--domain", std::to_string(domain), "--clock", "realtime", "--quiet"}, log);
   std::this_thread::sleep_for(1500ms);
   sim.signal(SIGTERM);
   const auto code = sim.wait(5s);
@@ -250,7 +204,8 @@ TEST(SimNode, RefusesABadWorldNamingTheFile) {
     f << "bcnav_world: 99\nname: x\n";
   }
   const std::string log = temp_path("bad_world.log");
-  ChildProcess sim("bcnav-sim", {"--world", bad, "--domain", std::to_string(test::test_domain(6))}, log);
+  ChildProcess sim("bcnav-sim", {"--world", bad, "--domain", std::to_string(test::test_domain(6))},
+                   log);
   const auto code = sim.wait(20s);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 2);

@@ -1,16 +1,18 @@
 // Starting, signalling and reaping a child process in tests (bcnav-sim and friends).
 #pragma once
 
-#include <signal.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -30,7 +32,8 @@ inline std::string bin_dir() {
 
 // A DDS domain of its own for each test process, so tests can run side by side.
 inline int test_domain(int offset = 0) {
-  return 100 + static_cast<int>((static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(offset)) % 100u);
+  return 100 + static_cast<int>(
+                   (static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(offset)) % 100u);
 }
 
 inline std::string read_file(const std::string& path) {
@@ -38,6 +41,22 @@ inline std::string read_file(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// A file name in a folder of this test process's own under the system's temporary folder.
+inline std::string temp_path(const std::string& name) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("bcnav_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+// Reads an integer field `"key": N` from a flat JSON text (bcnav-sim --stats); -1 if absent.
+inline long long json_int(const std::string& json, const std::string& key) {
+  const std::regex re("\"" + key + "\": ([0-9]+)");
+  std::smatch m;
+  if (!std::regex_search(json, m, re)) return -1;
+  return std::stoll(m[1].str());
 }
 
 class ChildProcess {

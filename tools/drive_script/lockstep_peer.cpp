@@ -100,7 +100,9 @@ LockstepPeer::LockstepPeer(const Options& options) : session_(options.session) {
   dds_ = std::make_unique<Dds>(*this, options);
 }
 
-LockstepPeer::~LockstepPeer() { dds_.reset(); }
+LockstepPeer::~LockstepPeer() {
+  dds_.reset();
+}
 
 void LockstepPeer::check_seq(int stream, std::uint64_t seq) {
   const auto i = static_cast<std::size_t>(stream);

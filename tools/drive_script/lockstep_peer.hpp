@@ -30,13 +30,13 @@ struct TickSamples {
 };
 
 struct PeerStats {
-  std::uint64_t ticks = 0;            // distinct ticks delivered by next()
-  std::uint64_t repeated_ticks = 0;   // a tick seen again (the simulation republished it)
-  std::uint64_t skipped_ticks = 0;    // tick numbers jumped over
-  std::uint64_t backwards_ticks = 0;  // a tick older than the newest one
-  std::uint64_t stamp_errors = 0;     // tick stamp != tick * period
-  std::uint64_t seq_gaps = 0;         // missing header.seq values, over all topics
-  std::uint64_t incomplete_ticks = 0; // ticks given up: a listed sample never arrived
+  std::uint64_t ticks = 0;             // distinct ticks delivered by next()
+  std::uint64_t repeated_ticks = 0;    // a tick seen again (the simulation republished it)
+  std::uint64_t skipped_ticks = 0;     // tick numbers jumped over
+  std::uint64_t backwards_ticks = 0;   // a tick older than the newest one
+  std::uint64_t stamp_errors = 0;      // tick stamp != tick * period
+  std::uint64_t seq_gaps = 0;          // missing header.seq values, over all topics
+  std::uint64_t incomplete_ticks = 0;  // ticks given up: a listed sample never arrived
   std::uint64_t scans = 0, poses = 0, frames = 0, contacts = 0, clocks = 0;
 };
 

@@ -1,15 +1,14 @@
 // bcnav-drive-script: drives bcnav-sim in lockstep with a scripted sequence of velocity
 // commands, and prints what it receives from the simulation over DDS. The README's first
 // demo, and a quick way to check that a simulation is alive and answering.
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <string>
-#include <vector>
-
-#include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
 
 #include "bcnav_msgs/CameraFrame.h"
 #include "tools/drive_script/lockstep_peer.hpp"
@@ -17,7 +16,9 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
 
 struct Segment {
   double seconds;
@@ -27,9 +28,9 @@ struct Segment {
 
 // A lap that stays inside a 3 m radius of the start: out, turn, back, turn, and a spin.
 const std::vector<Segment> kSquare = {
-    {3.0, 0.5, 0.0}, {2.0, 0.0, M_PI / 4.0}, {3.0, 0.5, 0.0}, {2.0, 0.0, M_PI / 4.0},
-    {3.0, 0.5, 0.0}, {2.0, 0.0, M_PI / 4.0}, {3.0, 0.5, 0.0}, {2.0, 0.0, M_PI / 4.0},
-    {4.0, 0.0, M_PI / 2.0},
+    {3.0, 0.5, 0.0},        {2.0, 0.0, M_PI / 4.0}, {3.0, 0.5, 0.0},
+    {2.0, 0.0, M_PI / 4.0}, {3.0, 0.5, 0.0},        {2.0, 0.0, M_PI / 4.0},
+    {3.0, 0.5, 0.0},        {2.0, 0.0, M_PI / 4.0}, {4.0, 0.0, M_PI / 2.0},
 };
 
 Segment command_at(double t) {
@@ -62,7 +63,8 @@ int main(int argc, char** argv) {
   std::string camera_png;
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
   app.add_option("--duration", duration, "simulated seconds to drive")->capture_default_str();
-  app.add_option("--print-every", print_every, "simulated seconds between lines")->capture_default_str();
+  app.add_option("--print-every", print_every, "simulated seconds between lines")
+      ->capture_default_str();
   app.add_option("--timeout", timeout_s, "wall seconds to wait for a tick before giving up")
       ->capture_default_str();
   app.add_option("--camera-png", camera_png, "write the last camera frame received to this PNG");
@@ -100,10 +102,11 @@ int main(int argc, char** argv) {
       have_frame = true;
     }
     for (const auto& c : s.contacts) {
-      std::printf("[drive-script] t=%6.2fs CONTACT phase %u surface %u at (%.2f, %.2f) normal "
-                  "(%.2f, %.2f) depth %.1f mm\n",
-                  t, c.phase(), c.surface_id(), c.point_x_m(), c.point_y_m(), c.normal_x(),
-                  c.normal_y(), c.depth_m() * 1e3);
+      std::printf(
+          "[drive-script] t=%6.2fs CONTACT phase %u surface %u at (%.2f, %.2f) normal "
+          "(%.2f, %.2f) depth %.1f mm\n",
+          t, c.phase(), c.surface_id(), c.point_x_m(), c.point_y_m(), c.normal_x(), c.normal_y(),
+          c.depth_m() * 1e3);
     }
     if (t + 1e-9 >= next_print) {
       next_print = t + print_every;
@@ -115,27 +118,31 @@ int main(int argc, char** argv) {
       if (have_frame) {
         const std::size_t px = static_cast<std::size_t>(last_frame.width()) * last_frame.height();
         for (std::size_t i = 0; i < px; ++i) {
-          for (int c = 0; c < 3; ++c) mean_rgb[c] += last_frame.data()[i * 3 + static_cast<std::size_t>(c)];
+          for (int c = 0; c < 3; ++c)
+            mean_rgb[c] += last_frame.data()[i * 3 + static_cast<std::size_t>(c)];
         }
         for (double& m : mean_rgb) m /= static_cast<double>(px);
       }
-      std::printf("[drive-script] t=%6.2fs tick %-5llu scan %u rays (front %.2f m, nearest %.2f m) "
-                  "pose (%.2f, %.2f, %.0fdeg) camera %ux%u mean RGB (%.0f %.0f %.0f) -> cmd v=%.2f "
-                  "w=%.2f\n",
-                  t, static_cast<unsigned long long>(s.tick.tick()), n, n > 0 ? r[0] : 0.0f,
-                  nearest, s.pose.x_m(), s.pose.y_m(), s.pose.yaw_rad() * 180.0 / M_PI,
-                  have_frame ? last_frame.width() : 0u, have_frame ? last_frame.height() : 0u,
-                  mean_rgb[0], mean_rgb[1], mean_rgb[2], cmd.linear_mps, cmd.angular_rps);
+      std::printf(
+          "[drive-script] t=%6.2fs tick %-5llu scan %u rays (front %.2f m, nearest %.2f m) "
+          "pose (%.2f, %.2f, %.0fdeg) camera %ux%u mean RGB (%.0f %.0f %.0f) -> cmd v=%.2f "
+          "w=%.2f\n",
+          t, static_cast<unsigned long long>(s.tick.tick()), n, n > 0 ? r[0] : 0.0f, nearest,
+          s.pose.x_m(), s.pose.y_m(), s.pose.yaw_rad() * 180.0 / M_PI,
+          have_frame ? last_frame.width() : 0u, have_frame ? last_frame.height() : 0u, mean_rgb[0],
+          mean_rgb[1], mean_rgb[2], cmd.linear_mps, cmd.angular_rps);
       std::fflush(stdout);
     }
   }
   const auto st = peer.stats();
-  std::printf("[drive-script] received %llu ticks (%llu republished, %llu skipped, %llu seq gaps), "
-              "%llu scans, %llu poses, %llu frames, %llu contact samples\n",
-              static_cast<unsigned long long>(st.ticks), static_cast<unsigned long long>(st.repeated_ticks),
-              static_cast<unsigned long long>(st.skipped_ticks), static_cast<unsigned long long>(st.seq_gaps),
-              static_cast<unsigned long long>(st.scans), static_cast<unsigned long long>(st.poses),
-              static_cast<unsigned long long>(st.frames), static_cast<unsigned long long>(st.contacts));
+  std::printf(
+      "[drive-script] received %llu ticks (%llu republished, %llu skipped, %llu seq gaps), "
+      "%llu scans, %llu poses, %llu frames, %llu contact samples\n",
+      static_cast<unsigned long long>(st.ticks), static_cast<unsigned long long>(st.repeated_ticks),
+      static_cast<unsigned long long>(st.skipped_ticks),
+      static_cast<unsigned long long>(st.seq_gaps), static_cast<unsigned long long>(st.scans),
+      static_cast<unsigned long long>(st.poses), static_cast<unsigned long long>(st.frames),
+      static_cast<unsigned long long>(st.contacts));
   if (!camera_png.empty() && have_frame) {
     if (!save_frame(last_frame, camera_png)) {
       std::fprintf(stderr, "[drive-script] cannot write %s\n", camera_png.c_str());

@@ -1,7 +1,6 @@
 # Unit tests of the outline ray casts, the laser, the camera and the world viewer.
 bcnav_gtest(test_sensors LABEL unit
   SOURCES test_outline.cpp test_laser.cpp test_camera.cpp test_builtin_worlds.cpp
-          alloc_counter.cpp
   LIBS bcnav_sim_sensors)
 
 # bcnav-world on the built-in worlds: list and check load them all, view and map write PNGs,

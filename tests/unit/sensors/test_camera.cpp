@@ -8,7 +8,6 @@
 #include <optional>
 #include <vector>
 
-#include "alloc_counter.hpp"
 #include "sensor_test_worlds.hpp"
 #include "sensors/camera.hpp"
 
@@ -372,21 +371,6 @@ TEST(Camera, PixelNoiseHasTheConfiguredStd) {
   EXPECT_NEAR(mean, 0.0, 0.1);
   // Rounding to integers adds 1/12 to the variance.
   EXPECT_NEAR(std, std::sqrt(25.0 + 1.0 / 12.0), 0.1);
-}
-
-TEST(Camera, RenderDoesNotAllocate) {
-  const World w = textured_room();
-  const Outline o = make_outline(w);
-  CameraConfig cfg;
-  cfg.noise_std = 2.0;
-  Camera cam(w, o, cfg);
-  std::vector<std::uint8_t> img(cam.bytes());
-  cam.render({0.0, -1.0, 0.0}, img);
-  const std::size_t before = testing::heap_allocations();
-  for (int k = 0; k < 5; ++k) {
-    cam.render({-1.0 + 0.3 * k, -1.0, 0.5 * k}, img);
-  }
-  EXPECT_EQ(testing::heap_allocations(), before);
 }
 
 TEST(Camera, RejectsBadConfigAndShortBuffers) {

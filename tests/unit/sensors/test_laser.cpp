@@ -5,7 +5,6 @@
 #include <numbers>
 #include <vector>
 
-#include "alloc_counter.hpp"
 #include "sensor_test_worlds.hpp"
 #include "sensors/laser.hpp"
 
@@ -183,22 +182,6 @@ TEST(Laser, RejectsBadConfigAndShortBuffers) {
   Laser laser(o, cfg);
   std::vector<float> r(static_cast<std::size_t>(cfg.rays - 1));
   EXPECT_THROW(laser.scan({}, r), std::invalid_argument);
-}
-
-TEST(Laser, ScanDoesNotAllocate) {
-  const World w = square_room(4.0);
-  const Outline o = make_outline(w);
-  LaserConfig cfg;
-  cfg.rays = 360;
-  cfg.noise_std_m = 0.01;
-  Laser laser(o, cfg);
-  std::vector<float> r(360);
-  laser.scan({0.1, 0.2, 0.3}, r);
-  const std::size_t before = testing::heap_allocations();
-  for (int k = 0; k < 10; ++k) {
-    laser.scan({0.1, 0.2, 0.3 + 0.1 * k}, r);
-  }
-  EXPECT_EQ(testing::heap_allocations(), before);
 }
 
 }  // namespace

@@ -16,11 +16,11 @@ void* counted_alloc(std::size_t n) {
 }
 }  // namespace
 
-namespace bcnav::sim::testing {
+namespace bcnav::test {
 std::size_t heap_allocations() {
   return g_allocations.load(std::memory_order_relaxed);
 }
-}  // namespace bcnav::sim::testing
+}  // namespace bcnav::test
 
 void* operator new(std::size_t n) {
   return counted_alloc(n);

@@ -1,0 +1,5 @@
+# Timing tests measure rates against the wall clock: wide bands, run one at a time.
+bcnav_gtest(test_sim_realtime LABEL timing TIMEOUT 120
+  SOURCES sim_realtime_test.cpp
+  LIBS bcnav_lockstep_peer)
+add_dependencies(test_sim_realtime bcnav-sim)
