@@ -128,8 +128,7 @@ void SimNode::on_command(const DriveInput& cmd) {
   if (config_.clock == ClockMode::kLockstep) {
     const CommandVerdict v = tracker_.on_lockstep(cmd, current_tick_, answered_);
     if (v == CommandVerdict::kAccepted || v == CommandVerdict::kInvalid) {
-      command_ = cmd;
-      if (v == CommandVerdict::kInvalid) command_ = stop_command(cmd);
+      command_ = v == CommandVerdict::kAccepted ? cmd : stop_command(cmd);
       answered_ = true;
       answered_cv_.notify_all();
     }
@@ -207,7 +206,9 @@ void SimNode::publish_tick(bool repeat) {
     }
   }
 
-  // Contacts are events of the last period, delivered reliably: a repeat does not resend them.
+  // Contacts are events of the last period, delivered reliably: a repeat does not resend them,
+  // but its SimTick still lists them, so the original and the repeat describe the same tick.
+  if (repeat && !sim_.contacts().empty()) published |= msg::PUBLISHED_CONTACT;
   for (const ContactReport& c : repeat ? std::span<const ContactReport>() : sim_.contacts()) {
     if (count_write(dds_->contact.publish([&](msg::Contact& m) {
           m.header().stamp_ns(stamp_ns);
