@@ -1,5 +1,6 @@
-// Counts calls of the global operator new in a test program that links alloc_counter.cpp (it
-// replaces operator new), so a test can assert that a hot path performs no heap allocation.
+// Counts heap allocations - the global operator new and the C allocator (malloc, calloc,
+// realloc, aligned_alloc, posix_memalign) - in a test program that links alloc_counter.cpp (it
+// replaces them), so a test can assert that a hot path performs no heap allocation.
 // Only for binaries built without sanitizers, which interpose the allocator themselves.
 #pragma once
 

@@ -5,3 +5,4 @@ add_executable(bcnav-bench-sim sensors_bench.cpp physics_bench.cpp lockstep_benc
 target_link_libraries(bcnav-bench-sim PRIVATE bcnav_sim_node bcnav_lockstep_peer
                       benchmark::benchmark benchmark::benchmark_main)
 bcnav_project_target(bcnav-bench-sim)
+add_subdirectory(nn)  # bcnav-bench nn: the CNN against its peers

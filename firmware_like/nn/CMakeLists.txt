@@ -1,0 +1,29 @@
+# The static-allocation CNN: depends on the C++ standard library only (Eigen is allowed), so it
+# can be compiled for a robot's own processor. Nothing here includes DDS, Simbody or OpenCV.
+#
+#   bcnav_nn_core     CPU feature detection, the thread pool
+#   bcnav_nn_kernels  float kernels: reference, portable, AVX2, AVX-512   (kernels/)
+#   bcnav_nn_int8     post-training quantization and the int8 kernels     (int8/)
+#   bcnav_nn          the network: storage, forward, training, weights files
+add_library(bcnav_nn_core STATIC cpu_features.cpp thread_pool.cpp)
+target_include_directories(bcnav_nn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(bcnav_nn_core PUBLIC Threads::Threads)
+bcnav_project_target(bcnav_nn_core)
+
+# x86-64 gets the AVX2 and AVX-512 kernel files, each compiled for its own ISA and called only
+# after cpuid says the CPU has it; other processors build the portable kernels alone.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  set(BCNAV_NN_X86 ON)
+else()
+  set(BCNAV_NN_X86 OFF)
+endif()
+
+add_subdirectory(kernels)
+add_subdirectory(int8)
+
+add_library(bcnav_nn STATIC network.cpp weights_file.cpp arena.cpp)
+target_link_libraries(bcnav_nn PUBLIC bcnav_nn_kernels bcnav_nn_int8 bcnav_nn_core)
+bcnav_project_target(bcnav_nn)
+# The network's own loops (input conversion, calibration maxima, gradient partial sums) are
+# plain C++ meant to vectorise; -O2's cheap vectoriser cost model skips most of them.
+target_compile_options(bcnav_nn PRIVATE -O3)

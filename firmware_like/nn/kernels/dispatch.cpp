@@ -1,0 +1,32 @@
+// Picks the fastest kernel table the CPU supports, once (best_isa() honours BCNAV_NN_ISA).
+// Without the x86 kernel files (BCNAV_NN_X86 off) the AVX2 / AVX-512 tables are the portable one.
+#include "nn/cpu_features.hpp"
+#include "nn/kernels/float_kernels.hpp"
+
+namespace bcnav::fw::nn {
+
+#if !BCNAV_NN_HAVE_X86_KERNELS
+const FloatKernels& float_kernels_avx2() {
+  return float_kernels_portable();
+}
+const FloatKernels& float_kernels_avx512() {
+  return float_kernels_portable();
+}
+#endif
+
+const FloatKernels& float_kernels_best() {
+  static const FloatKernels& best = [&]() -> const FloatKernels& {
+    switch (best_isa()) {
+      case Isa::kAvx512:
+        return float_kernels_avx512();
+      case Isa::kAvx2:
+        return float_kernels_avx2();
+      case Isa::kPortable:
+        break;
+    }
+    return float_kernels_portable();
+  }();
+  return best;
+}
+
+}  // namespace bcnav::fw::nn

@@ -1,0 +1,34 @@
+// The peers of bcnav-bench nn: the same network (paper_arch(8), batch 1, one thread) in OpenCV
+// dnn and libtorch. Each peer is its own program (bcnav-bench-peer-opencv,
+// bcnav-bench-peer-torch, built only with -DBCNAV_PEERS=ON) run as a child process, so this
+// program links neither framework and every libtorch run can get its own BLAS and malloc
+// (LD_LIBRARY_PATH, LD_PRELOAD, MALLOC_CONF; see docs/benchmarks.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "results.hpp"
+
+namespace bcnav::bench {
+
+struct PeerOptions {
+  int warmup = 2;
+  int reps = 10;
+  bool opencv = true;
+  // Which libtorch variants to run: "all" or a comma list of names (see peer_variants()).
+  std::string torch_variants = "all";
+};
+
+// True when this binary was built with BCNAV_PEERS=ON.
+bool peers_built();
+
+// Names and descriptions of the libtorch variants, in run order.
+struct TorchVariant {
+  std::string name, description;
+};
+std::vector<TorchVariant> torch_variants();
+
+std::vector<PeerRun> run_peers(const PeerOptions& options);
+
+}  // namespace bcnav::bench
