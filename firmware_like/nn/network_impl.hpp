@@ -72,7 +72,7 @@ struct Network<A>::Storage {
       : options(o),
         pool(std::clamp(o.threads, 1, network_detail::kMaxThreads)),
         isa(supported_isa(o.isa)),
-        kernels(kernels_for(isa)),
+        kernels(float_kernels_for(isa)),
         arena(arena_bytes()),
         params(arena.take<float>(L.total)),
         momentum(arena.take<float>(L.total)),
@@ -106,18 +106,6 @@ struct Network<A>::Storage {
       throw std::invalid_argument("nn::Network: learning rate must be > 0 and momentum in [0, 1)");
     }
     window = std::clamp(o.calibration_window, 1, network_detail::kMaxCalibration);
-  }
-
-  static const FloatKernels& kernels_for(Isa chosen) {
-    switch (chosen) {
-      case Isa::kAvx512:
-        return float_kernels_avx512();
-      case Isa::kAvx2:
-        return float_kernels_avx2();
-      case Isa::kPortable:
-        break;
-    }
-    return float_kernels_portable();
   }
 
   int tasks() const { return pool.threads(); }

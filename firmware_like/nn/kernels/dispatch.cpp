@@ -14,18 +14,20 @@ const FloatKernels& float_kernels_avx512() {
 }
 #endif
 
+const FloatKernels& float_kernels_for(Isa isa) {
+  switch (supported_isa(isa)) {
+    case Isa::kAvx512:
+      return float_kernels_avx512();
+    case Isa::kAvx2:
+      return float_kernels_avx2();
+    case Isa::kPortable:
+      break;
+  }
+  return float_kernels_portable();
+}
+
 const FloatKernels& float_kernels_best() {
-  static const FloatKernels& best = [&]() -> const FloatKernels& {
-    switch (best_isa()) {
-      case Isa::kAvx512:
-        return float_kernels_avx512();
-      case Isa::kAvx2:
-        return float_kernels_avx2();
-      case Isa::kPortable:
-        break;
-    }
-    return float_kernels_portable();
-  }();
+  static const FloatKernels& best = float_kernels_for(best_isa());
   return best;
 }
 

@@ -30,6 +30,8 @@
 
 #include <cstddef>
 
+#include "nn/cpu_features.hpp"
+
 namespace bcnav::fw::nn {
 
 struct Range {
@@ -118,5 +120,7 @@ const FloatKernels& float_kernels_portable();
 const FloatKernels& float_kernels_avx2();    // requires avx2_supported()
 const FloatKernels& float_kernels_avx512();  // requires avx512_supported()
 const FloatKernels& float_kernels_best();
+// The table of `isa`, or of the best ISA below it that this CPU runs.
+const FloatKernels& float_kernels_for(Isa isa);
 
 }  // namespace bcnav::fw::nn

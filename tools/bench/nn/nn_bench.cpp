@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "nn/network.hpp"
+#include "timing.hpp"
 
 namespace bcnav::bench {
 namespace {
@@ -17,24 +18,13 @@ namespace nn = fw::nn;
 
 template <class F>
 Timing time_op(int warmup, int reps, F&& f) {
-  for (int i = 0; i < warmup; ++i) f();
-  std::vector<double> t;
-  t.reserve(static_cast<std::size_t>(reps));
-  for (int i = 0; i < reps; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    f();
-    const auto b = std::chrono::steady_clock::now();
-    t.push_back(std::chrono::duration<double, std::milli>(b - a).count());
-  }
-  std::sort(t.begin(), t.end());
+  const Stats s = time_ms(warmup, reps, std::forward<F>(f));
   Timing r;
-  r.measured = !t.empty();
+  r.measured = reps > 0;
   r.reps = reps;
-  if (t.empty()) return r;
-  const std::size_t n = t.size();
-  r.median_ms = n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
-  r.min_ms = t.front();
-  r.max_ms = t.back();
+  r.median_ms = s.median;
+  r.min_ms = s.min;
+  r.max_ms = s.max;
   return r;
 }
 

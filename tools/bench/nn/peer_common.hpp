@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "timing.hpp"
+
 namespace bcnav::bench::peer {
 
 // The paper's network (nn/arch.hpp paper_arch(d)): 256x256x3 input, conv3x3 valid 32 + ReLU +
@@ -29,35 +31,10 @@ struct Shape {
   int flat() const { return p2_h() * p2_w() * conv2; }
 };
 
-struct Stats {
-  double median = 0, min = 0, max = 0;
-};
+using bench::Stats;
+using bench::stats_of;
 
-inline Stats stats_of(std::vector<double> v) {
-  Stats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  s.min = v.front();
-  s.max = v.back();
-  return s;
-}
-
-// Median/min/max in milliseconds of `reps` calls of f after `warmup` untimed ones.
-template <class F>
-Stats time_ms(int warmup, int reps, F&& f) {
-  for (int i = 0; i < warmup; ++i) f();
-  std::vector<double> t;
-  t.reserve(static_cast<std::size_t>(reps));
-  for (int i = 0; i < reps; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    f();
-    const auto b = std::chrono::steady_clock::now();
-    t.push_back(std::chrono::duration<double, std::milli>(b - a).count());
-  }
-  return stats_of(std::move(t));
-}
+using bench::time_ms;
 
 inline void emit(const char* key, const Stats& s) {
   std::printf("bcnav-peer %s %.6f %.6f %.6f\n", key, s.median, s.min, s.max);
