@@ -73,24 +73,35 @@ struct ParamLayout {
   static constexpr std::size_t kAlign = 16;  // floats
   static constexpr std::size_t up(std::size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
 
+  // One parameter tensor: where it starts and how many values it has (without padding).
+  struct Tensor {
+    const char* name;
+    std::size_t at, n;
+  };
+
   std::size_t conv1_w, conv1_b, conv2_w, conv2_b, dense1_w, dense1_b, dense2_w, dense2_b, total;
+  Tensor tensors[8];   // the eight above, in this order: the weights file's payload order
+  std::size_t values;  // sum of the tensors' n: the number of trainable values
 
   static constexpr ParamLayout of(const Arch& a) {
     ParamLayout l{};
     std::size_t at = 0;
-    auto take = [&at](std::size_t n) {
+    int next = 0;
+    auto take = [&](const char* name, std::size_t n) {
       const std::size_t here = at;
+      l.tensors[next++] = Tensor{name, here, n};
+      l.values += n;
       at += up(n);
       return here;
     };
-    l.conv1_w = take(std::size_t(9) * a.in_c * a.conv1);
-    l.conv1_b = take(std::size_t(a.conv1));
-    l.conv2_w = take(std::size_t(9) * a.conv1 * a.conv2);
-    l.conv2_b = take(std::size_t(a.conv2));
-    l.dense1_w = take(a.flat() * a.dense);
-    l.dense1_b = take(std::size_t(a.dense));
-    l.dense2_w = take(std::size_t(a.dense) * a.out);
-    l.dense2_b = take(std::size_t(a.out));
+    l.conv1_w = take("conv1_w", std::size_t(9) * a.in_c * a.conv1);
+    l.conv1_b = take("conv1_b", std::size_t(a.conv1));
+    l.conv2_w = take("conv2_w", std::size_t(9) * a.conv1 * a.conv2);
+    l.conv2_b = take("conv2_b", std::size_t(a.conv2));
+    l.dense1_w = take("dense1_w", a.flat() * a.dense);
+    l.dense1_b = take("dense1_b", std::size_t(a.dense));
+    l.dense2_w = take("dense2_w", std::size_t(a.dense) * a.out);
+    l.dense2_b = take("dense2_b", std::size_t(a.out));
     l.total = at;
     return l;
   }
@@ -98,11 +109,11 @@ struct ParamLayout {
 
 // Number of trainable values (without the alignment padding of ParamLayout).
 constexpr std::size_t parameter_count(const Arch& a) {
-  return std::size_t(9) * a.in_c * a.conv1 + a.conv1 + std::size_t(9) * a.conv1 * a.conv2 +
-         a.conv2 + a.flat() * a.dense + a.dense + std::size_t(a.dense) * a.out + a.out;
+  return ParamLayout::of(a).values;
 }
 
 static_assert(paper_arch(8).flat() == 62 * 62 * 32);
 static_assert(authors_arch(8).flat() == 62 * 62 * 64);
+static_assert(parameter_count(paper_arch(8)) == 15756328);
 
 }  // namespace bcnav::fw::nn

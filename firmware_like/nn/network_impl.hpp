@@ -269,8 +269,8 @@ struct Network<A>::Storage {
     conv_weight_step(g1, x, d_c1, conv1_partials, conv1_grad, L.conv1_w, L.conv1_b);
   }
 
-  float train_step(std::span<const std::uint8_t> rgb, std::span<const float> target, bool load,
-                   bool calibrate) {
+  // One SGD step on the image already in x.
+  float train_step(std::span<const float> target, bool calibrate) {
     if (target.size() != static_cast<std::size_t>(A.out)) {
       throw std::invalid_argument("nn::Network: target has " + std::to_string(target.size()) +
                                   " values, the network has " + std::to_string(A.out) + " outputs");
@@ -278,7 +278,6 @@ struct Network<A>::Storage {
     for (const float t : target) {
       if (!std::isfinite(t)) throw std::invalid_argument("nn::Network: target is not finite");
     }
-    if (load) load_input(rgb);
     forward(true);
     if (calibrate) record_ranges();
     const float loss = loss_and_output_gradient(target);
@@ -386,17 +385,15 @@ void Network<A>::forward_int8(std::span<const std::uint8_t> rgb, std::span<float
 template <Arch A>
 float Network<A>::train(std::span<const std::uint8_t> rgb, std::span<const float> target) {
   s_->load_input(rgb);
-  const float first = s_->train_step(rgb, target, false, true);
-  for (int pass = 1; pass < s_->options.train.passes; ++pass) {
-    s_->train_step(rgb, target, false, false);
-  }
+  const float first = s_->train_step(target, true);
+  for (int pass = 1; pass < s_->options.train.passes; ++pass) s_->train_step(target, false);
   return first;
 }
 
 template <Arch A>
 float Network<A>::train_step(std::span<const std::uint8_t> rgb, std::span<const float> target) {
   s_->load_input(rgb);
-  return s_->train_step(rgb, target, false, true);
+  return s_->train_step(target, true);
 }
 
 template <Arch A>

@@ -98,19 +98,6 @@ std::string first_difference(const Arch& file, const Arch& net) {
   return diff("outputs", file.out, net.out);
 }
 
-// The packed tensors (offset into the padded layout, count) of an Arch, in file order.
-std::array<std::pair<std::size_t, std::size_t>, 8> tensors(const Arch& a) {
-  const ParamLayout l = ParamLayout::of(a);
-  return {{{l.conv1_w, std::size_t(9) * a.in_c * a.conv1},
-           {l.conv1_b, std::size_t(a.conv1)},
-           {l.conv2_w, std::size_t(9) * a.conv1 * a.conv2},
-           {l.conv2_b, std::size_t(a.conv2)},
-           {l.dense1_w, a.flat() * a.dense},
-           {l.dense1_b, std::size_t(a.dense)},
-           {l.dense2_w, std::size_t(a.dense) * a.out},
-           {l.dense2_b, std::size_t(a.out)}}};
-}
-
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
@@ -189,7 +176,7 @@ std::optional<WeightsError> save_weights(const std::string& path, const Arch& ar
                      describe(arch) + " needs " + std::to_string(ParamLayout::of(arch).total));
   }
   std::uint32_t payload_crc = 0;
-  for (const auto& [at, n] : tensors(arch)) {
+  for (const auto& [name, at, n] : ParamLayout::of(arch).tensors) {
     payload_crc =
         crc32({reinterpret_cast<const std::uint8_t*>(params.data() + at), n * 4}, payload_crc);
   }
@@ -207,7 +194,7 @@ std::optional<WeightsError> save_weights(const std::string& path, const Arch& ar
     File f(std::fopen(tmp.c_str(), "wb"));
     if (!f) return error(WeightsError::Kind::kCannotOpen, tmp, "cannot be created for writing");
     bool ok = std::fwrite(h.bytes, 1, kHeaderSize, f.get()) == kHeaderSize;
-    for (const auto& [at, n] : tensors(arch)) {
+    for (const auto& [name, at, n] : ParamLayout::of(arch).tensors) {
       ok = ok && std::fwrite(params.data() + at, sizeof(float), n, f.get()) == n;
     }
     ok = std::fflush(f.get()) == 0 && ok;
@@ -303,7 +290,7 @@ std::optional<WeightsError> load_weights(const std::string& path, const Arch& ar
 
   // Second pass: into the destination.
   std::fseek(f.get(), kHeaderSize, SEEK_SET);
-  for (const auto& [at, n] : tensors(arch)) {
+  for (const auto& [name, at, n] : ParamLayout::of(arch).tensors) {
     if (std::fread(params.data() + at, sizeof(float), n, f.get()) != n) {
       return error(WeightsError::Kind::kTruncated, path, "changed while being read");
     }

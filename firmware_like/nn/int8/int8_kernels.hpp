@@ -79,15 +79,10 @@ struct Int8Kernels {
   // zero for i in [k, k_pad); row_sum[o] = sum_i q. Exact: every table gives the same bytes.
   void (*quantize_rows)(int k, int k_pad, const float* w, const float* inv_scale, std::int8_t* q,
                         std::int32_t* row_sum, int row_begin, int row_end);
-
-  // absmax[o] = max_i |w[o * k + i]| for rows [row_begin, row_end).
-  void (*absmax_rows)(int k, const float* w, float* absmax, int row_begin, int row_end);
 };
 
-// The table for `isa`, or for the best ISA below it that this build and CPU support.
+// The table for supported_isa(isa): `isa`, or the best ISA below it that this CPU runs.
 const Int8Kernels& int8_kernels(Isa isa);
-// The ISA of the table int8_kernels(isa) returns.
-Isa int8_effective_isa(Isa isa);
 
 const Int8Kernels& int8_kernels_portable();
 #if defined(BCNAV_NN_X86)

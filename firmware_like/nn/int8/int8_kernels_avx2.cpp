@@ -235,36 +235,10 @@ void quantize_rows(int k, int k_pad, const float* w, const float* inv_scale, std
   }
 }
 
-void absmax_rows(int k, const float* w, float* absmax, int row_begin, int row_end) {
-  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
-  for (int o = row_begin; o < row_end; ++o) {
-    const float* src = w + std::size_t(o) * k;
-    __m256 m0 = _mm256_setzero_ps(), m1 = m0, m2 = m0, m3 = m0;
-    int i = 0;
-    for (; i + 32 <= k; i += 32) {
-      m0 = _mm256_max_ps(_mm256_and_ps(_mm256_loadu_ps(src + i), abs_mask), m0);
-      m1 = _mm256_max_ps(_mm256_and_ps(_mm256_loadu_ps(src + i + 8), abs_mask), m1);
-      m2 = _mm256_max_ps(_mm256_and_ps(_mm256_loadu_ps(src + i + 16), abs_mask), m2);
-      m3 = _mm256_max_ps(_mm256_and_ps(_mm256_loadu_ps(src + i + 24), abs_mask), m3);
-    }
-    m0 = _mm256_max_ps(_mm256_max_ps(m0, m1), _mm256_max_ps(m2, m3));
-    alignas(32) float lanes[8];
-    _mm256_store_ps(lanes, m0);
-    float m = 0.f;
-    for (int j = 0; j < 8; ++j) m = lanes[j] > m ? lanes[j] : m;
-    for (; i < k; ++i) {
-      const float v = __builtin_fabsf(src[i]);
-      m = v > m ? v : m;
-    }
-    absmax[o] = m;
-  }
-}
-
 }  // namespace
 
 const Int8Kernels& int8_kernels_avx2() {
-  static const Int8Kernels k{"avx2",     conv3x3_pool,  dense_u8s8,
-                             requantize, quantize_rows, absmax_rows};
+  static const Int8Kernels k{"avx2", conv3x3_pool, dense_u8s8, requantize, quantize_rows};
   return k;
 }
 

@@ -412,32 +412,10 @@ void quantize_rows(int k, int k_pad, const float* w, const float* inv_scale, std
   }
 }
 
-void absmax_rows(int k, const float* w, float* absmax, int row_begin, int row_end) {
-  const __m512 abs_mask = _mm512_castsi512_ps(_mm512_set1_epi32(0x7fffffff));
-  for (int o = row_begin; o < row_end; ++o) {
-    const float* src = w + std::size_t(o) * k;
-    __m512 m0 = _mm512_setzero_ps(), m1 = m0, m2 = m0, m3 = m0;
-    int i = 0;
-    for (; i + 64 <= k; i += 64) {
-      m0 = _mm512_max_ps(_mm512_and_ps(_mm512_loadu_ps(src + i), abs_mask), m0);
-      m1 = _mm512_max_ps(_mm512_and_ps(_mm512_loadu_ps(src + i + 16), abs_mask), m1);
-      m2 = _mm512_max_ps(_mm512_and_ps(_mm512_loadu_ps(src + i + 32), abs_mask), m2);
-      m3 = _mm512_max_ps(_mm512_and_ps(_mm512_loadu_ps(src + i + 48), abs_mask), m3);
-    }
-    for (; i < k; i += 16) {
-      const int n = k - i < 16 ? k - i : 16;
-      const __mmask16 mk = static_cast<__mmask16>((1u << n) - 1u);
-      m0 = _mm512_max_ps(_mm512_and_ps(_mm512_maskz_loadu_ps(mk, src + i), abs_mask), m0);
-    }
-    absmax[o] = _mm512_reduce_max_ps(_mm512_max_ps(_mm512_max_ps(m0, m1), _mm512_max_ps(m2, m3)));
-  }
-}
-
 }  // namespace
 
 const Int8Kernels& int8_kernels_avx512() {
-  static const Int8Kernels k{"avx512-vnni", conv3x3_pool,  dense_u8s8,
-                             requantize,    quantize_rows, absmax_rows};
+  static const Int8Kernels k{"avx512-vnni", conv3x3_pool, dense_u8s8, requantize, quantize_rows};
   return k;
 }
 

@@ -96,38 +96,15 @@ void quantize_rows(int k, int k_pad, const float* w, const float* inv_scale, std
   }
 }
 
-void absmax_rows(int k, const float* w, float* absmax, int row_begin, int row_end) {
-  for (int o = row_begin; o < row_end; ++o) {
-    const float* src = w + std::size_t(o) * k;
-    float m = 0.f;
-    for (int i = 0; i < k; ++i) {
-      const float a = std::fabs(src[i]);
-      m = a > m ? a : m;
-    }
-    absmax[o] = m;
-  }
-}
-
 }  // namespace
 
 const Int8Kernels& int8_kernels_portable() {
-  static const Int8Kernels k{"portable", conv3x3_pool,  dense_u8s8,
-                             requantize, quantize_rows, absmax_rows};
+  static const Int8Kernels k{"portable", conv3x3_pool, dense_u8s8, requantize, quantize_rows};
   return k;
 }
 
-Isa int8_effective_isa(Isa isa) {
-#if defined(BCNAV_NN_X86)
-  if (isa >= Isa::kAvx512 && avx512_supported()) return Isa::kAvx512;
-  if (isa >= Isa::kAvx2 && avx2_supported()) return Isa::kAvx2;
-#else
-  (void)isa;
-#endif
-  return Isa::kPortable;
-}
-
 const Int8Kernels& int8_kernels(Isa isa) {
-  switch (int8_effective_isa(isa)) {
+  switch (supported_isa(isa)) {
 #if defined(BCNAV_NN_X86)
     case Isa::kAvx512:
       return int8_kernels_avx512();

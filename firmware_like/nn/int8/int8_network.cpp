@@ -98,7 +98,7 @@ Int8Engine::Int8Engine(const Arch& arch, std::span<std::byte> arena, Isa isa)
     : a_(arch),
       l_(Int8Layout::of(arch)),
       base_(arena.data()),
-      isa_(int8k::int8_effective_isa(isa)),
+      isa_(supported_isa(isa)),
       kernels_(&int8k::int8_kernels(isa)) {
   if (arena.size() < l_.total) throw std::invalid_argument("Int8Network: arena too small");
   if (reinterpret_cast<std::uintptr_t>(arena.data()) % 64 != 0) {
@@ -175,7 +175,9 @@ void Int8Engine::refresh(std::span<const float> params, const ActivationRanges& 
       for (int o = r.begin; o < r.end; ++o) absmax[o] = dense1_absmax[o];
     } else {
       // Row by row: the quantization pass then reads the row again from the cache.
-      for (int o = r.begin; o < r.end; ++o) k.absmax_rows(k3, w3, absmax, o, o + 1);
+      const FloatKernels& fk = float_kernels_for(isa_);
+      for (int o = r.begin; o < r.end; ++o)
+        absmax[o] = fk.max_abs(w3 + std::size_t(o) * k3, Range{0, k3});
     }
     for (int o = r.begin; o < r.end; ++o) inv[o] = 1.0f / weight_scale(absmax[o]);
     if (dense1_absmax != nullptr) {
@@ -246,6 +248,8 @@ void Int8Engine::forward(std::span<const std::uint8_t> rgb, std::span<float> out
     throw std::invalid_argument("Int8Network::forward: sizes");
   }
   const Int8Kernels& k = kernels_of(kernels_);
+  // Into the arena's input buffer rather than read in place: it has the 64 bytes of slack the
+  // conv1 kernels' 4-byte K groups read past the last pixel.
   std::memcpy(at<std::uint8_t>(l_.input), rgb.data(), a_.input_size());
 
   int8k::ConvPool c1;

@@ -20,8 +20,8 @@
 //    in_c >= 1, in_h, in_w >= 3.
 //  - conv3x3_backward_data: in_c and out_c multiples of 16 (it is only needed for conv2, whose
 //    input channels are conv1's filters).
-//  - maxpool2x2, maxpool2x2_relu_backward, dense, dense_backward_sgd, sgd_nesterov, max_value:
-//    any sizes.
+//  - maxpool2x2, maxpool2x2_relu_backward, dense, dense_backward_sgd, sgd_nesterov, max_value,
+//    max_abs: any sizes.
 //  - Pointers need no particular alignment (unaligned vector loads are used).
 //  - dense_backward_sgd updates absmax[o] for EVERY row o, whatever its column range: calls that
 //    run concurrently need separate absmax buffers (merged by max afterwards) or null.
@@ -113,6 +113,10 @@ struct FloatKernels {
   // calibration of activation ranges. Inputs are finite; max is exact, so the result is the
   // same whatever the order or split.
   float (*max_value)(const float* v, Range range);
+
+  // The largest |v[i]| over the range (0 for an empty range): the per-row scale of the int8
+  // weight quantization. Exact, like max_value.
+  float (*max_abs)(const float* v, Range range);
 };
 
 const FloatKernels& float_kernels_reference();

@@ -188,6 +188,12 @@ float max_value(const float* v, Range range) {
   return m;
 }
 
+float max_abs(const float* v, Range range) {
+  float m = 0.0f;
+  for (int i = range.begin; i < range.end; ++i) m = std::max(m, std::fabs(v[i]));
+  return m;
+}
+
 constexpr FloatKernels kReference{"reference",
                                   conv3x3_relu,
                                   conv3x3_relu_pool,
@@ -198,7 +204,8 @@ constexpr FloatKernels kReference{"reference",
                                   conv3x3_backward_data,
                                   dense_backward_sgd,
                                   sgd_nesterov,
-                                  max_value};
+                                  max_value,
+                                  max_abs};
 
 }  // namespace
 

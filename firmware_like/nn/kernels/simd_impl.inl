@@ -553,22 +553,34 @@ void conv3x3_backward_data(const ConvGeom& g, const float* d_out, const float* w
   }
 }
 
-float max_value(const float* v, Range range) {
-  // Four independent maxima so the loop is not bound by max's latency.
-  const VT lowest = V::set1(-__builtin_huge_valf());
-  VT m0 = lowest, m1 = lowest, m2 = lowest, m3 = lowest;
+// The largest of abs_or_not(v[i]) over the range, starting from `init`; four independent
+// maxima so the loop is not bound by max's latency.
+template <bool kAbs>
+float max_over(const float* v, Range range, float init) {
+  const auto f = [](VT x) { return kAbs ? V::abs(x) : x; };
+  const VT start = V::set1(init);
+  VT m0 = start, m1 = start, m2 = start, m3 = start;
   int i = range.begin;
   for (; i + 4 * W <= range.end; i += 4 * W) {
-    m0 = V::max(m0, V::load(v + i));
-    m1 = V::max(m1, V::load(v + i + W));
-    m2 = V::max(m2, V::load(v + i + 2 * W));
-    m3 = V::max(m3, V::load(v + i + 3 * W));
+    m0 = V::max(m0, f(V::load(v + i)));
+    m1 = V::max(m1, f(V::load(v + i + W)));
+    m2 = V::max(m2, f(V::load(v + i + 2 * W)));
+    m3 = V::max(m3, f(V::load(v + i + 3 * W)));
   }
-  for (; i + W <= range.end; i += W) m0 = V::max(m0, V::load(v + i));
+  for (; i + W <= range.end; i += W) m0 = V::max(m0, f(V::load(v + i)));
   float m = V::hmax(V::max(V::max(m0, m1), V::max(m2, m3)));
-  for (; i < range.end; ++i) m = v[i] > m ? v[i] : m;
+  for (; i < range.end; ++i) {
+    const float x = kAbs ? (v[i] < 0.0f ? -v[i] : v[i]) : v[i];
+    m = x > m ? x : m;
+  }
   return m;
 }
+
+float max_value(const float* v, Range range) {
+  return max_over<false>(v, range, -__builtin_huge_valf());
+}
+
+float max_abs(const float* v, Range range) { return max_over<true>(v, range, 0.0f); }
 
 constexpr FloatKernels make_kernels(const char* name) {
   return FloatKernels{name,
@@ -581,7 +593,8 @@ constexpr FloatKernels make_kernels(const char* name) {
                       conv3x3_backward_data,
                       dense_backward_sgd,
                       sgd_nesterov,
-                      max_value};
+                      max_value,
+                      max_abs};
 }
 
 #undef BCNAV_NN_INLINE

@@ -372,7 +372,7 @@ TEST(Int8Kernels, ConvPoolMatchesScalarOnEveryIsa) {
   }
 }
 
-TEST(Int8Kernels, QuantizeRowsAndAbsmaxMatchOnEveryIsa) {
+TEST(Int8Kernels, QuantizeRowsMatchOnEveryIsa) {
   std::mt19937_64 rng(13);
   for (int k : {1, 7, 15, 16, 17, 63, 64, 100, 1000}) {
     const int rows = 5;
@@ -387,10 +387,8 @@ TEST(Int8Kernels, QuantizeRowsAndAbsmaxMatchOnEveryIsa) {
     inv[1] = 1e6f;  // everything clamps
     std::vector<std::int8_t> want(std::size_t(rows) * k_pad, 99);
     std::vector<std::int32_t> want_sum(rows);
-    std::vector<float> want_max(rows);
     int8k::int8_kernels_portable().quantize_rows(k, k_pad, w.data(), inv.data(), want.data(),
                                                  want_sum.data(), 0, rows);
-    int8k::int8_kernels_portable().absmax_rows(k, w.data(), want_max.data(), 0, rows);
     EXPECT_EQ(want[0], 1);  // 0.5 -> 1
     for (int o = 0; o < rows; ++o) {
       for (int i = 0; i < k; ++i) {
@@ -403,12 +401,9 @@ TEST(Int8Kernels, QuantizeRowsAndAbsmaxMatchOnEveryIsa) {
       const auto& kt = int8k::int8_kernels(isa);
       std::vector<std::int8_t> got(std::size_t(rows) * k_pad, 99);
       std::vector<std::int32_t> got_sum(rows);
-      std::vector<float> got_max(rows);
       kt.quantize_rows(k, k_pad, w.data(), inv.data(), got.data(), got_sum.data(), 0, rows);
-      kt.absmax_rows(k, w.data(), got_max.data(), 0, rows);
       EXPECT_EQ(got, want) << kt.name << " k " << k;
       EXPECT_EQ(got_sum, want_sum) << kt.name << " k " << k;
-      EXPECT_EQ(got_max, want_max) << kt.name << " k " << k;
     }
   }
 }

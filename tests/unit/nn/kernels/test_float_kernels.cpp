@@ -252,13 +252,18 @@ TEST_P(FloatKernelsVsReference, SgdNesterov) {
   }
 }
 
-TEST_P(FloatKernelsVsReference, MaxValueExactOverEveryRange) {
+TEST_P(FloatKernelsVsReference, MaxValueAndMaxAbsExactOverEveryRange) {
   for (const int n : {1, 5, 16, 63, 64, 65, 1000}) {
     auto v = random_vec(std::size_t(n), -3.0f, 2.0f, 70u + unsigned(n));
     const int at = n / 3;
     v[std::size_t(at)] = 7.5f;  // the maximum somewhere inside, tails around it
     EXPECT_EQ(k().max_value(v.data(), {0, n}), 7.5f) << n;
     EXPECT_EQ(k().max_value(v.data(), {0, n}), ref().max_value(v.data(), {0, n})) << n;
+    // The largest magnitude is a negative value placed elsewhere (when there is room).
+    if (n > 3) v[std::size_t(n - 1)] = -9.25f;
+    EXPECT_EQ(k().max_abs(v.data(), {0, n}), n > 3 ? 9.25f : 7.5f) << n;
+    EXPECT_EQ(k().max_abs(v.data(), {0, n}), ref().max_abs(v.data(), {0, n})) << n;
+    EXPECT_EQ(k().max_abs(v.data(), {1, n / 2 + 1}), ref().max_abs(v.data(), {1, n / 2 + 1})) << n;
     if (n > 2) {  // a range that excludes it agrees with the reference on what is left
       EXPECT_EQ(k().max_value(v.data(), {at + 1, n}), ref().max_value(v.data(), {at + 1, n}));
       EXPECT_LT(k().max_value(v.data(), {at + 1, n}), 7.5f);
@@ -266,6 +271,8 @@ TEST_P(FloatKernelsVsReference, MaxValueExactOverEveryRange) {
   }
   float one = -2.0f;
   EXPECT_EQ(k().max_value(&one, {0, 1}), -2.0f);
+  EXPECT_EQ(k().max_abs(&one, {0, 1}), 2.0f);
+  EXPECT_EQ(k().max_abs(&one, {0, 0}), 0.0f);
   EXPECT_EQ(k().max_value(&one, {0, 0}), -std::numeric_limits<float>::infinity());
 }
 

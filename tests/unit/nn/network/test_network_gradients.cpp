@@ -69,6 +69,12 @@ TEST_P(NetworkGradient, EveryTensorMatchesFiniteDifferences) {
       {"dense1_w", L.dense1_w, 32 * 8},    {"dense1_b", L.dense1_b, 8},
       {"dense2_w", L.dense2_w, 8 * 4},     {"dense2_b", L.dense2_b, 4},
   };
+  // The layout's own tensor table agrees with the one worked out here.
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_STREQ(L.tensors[i].name, tensors[i].name);
+    EXPECT_EQ(L.tensors[i].at, tensors[i].at) << tensors[i].name;
+    EXPECT_EQ(L.tensors[i].n, tensors[i].n) << tensors[i].name;
+  }
   int checked = 0;
   int significant = 0;
   for (const Tensor& t : tensors) {
