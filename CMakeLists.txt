@@ -46,6 +46,7 @@ endfunction()
 # The parts (see docs/architecture.md)
 # ---------------------------------------------------------------------------
 add_subdirectory(idl)
+add_subdirectory(hal)
 add_subdirectory(firmware_like)
 add_subdirectory(sim_backend)
 if(NOT BCNAV_SANITIZE)

@@ -1,5 +1,6 @@
 add_subdirectory(world)
 add_subdirectory(drive_script)
+add_subdirectory(nav_eval)
 if(BCNAV_BENCHMARKS)
   add_subdirectory(bench)
 endif()

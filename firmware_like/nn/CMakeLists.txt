@@ -21,7 +21,7 @@ endif()
 add_subdirectory(kernels)
 add_subdirectory(int8)
 
-add_library(bcnav_nn STATIC network.cpp weights_file.cpp arena.cpp)
+add_library(bcnav_nn STATIC network.cpp model.cpp weights_file.cpp arena.cpp)
 target_link_libraries(bcnav_nn PUBLIC bcnav_nn_kernels bcnav_nn_int8 bcnav_nn_core)
 bcnav_project_target(bcnav_nn)
 # The network's own loops (input conversion, calibration maxima, gradient partial sums) are

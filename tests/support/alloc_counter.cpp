@@ -15,6 +15,13 @@ void* __libc_memalign(std::size_t, std::size_t);
 
 namespace {
 std::atomic<std::size_t> g_allocations{0};
+// Initial-exec TLS: reading it never allocates (a dynamically loaded TLS block might).
+thread_local std::size_t t_allocations __attribute__((tls_model("initial-exec"))) = 0;
+
+void count_allocation() {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
+}
 
 void* counted_alloc(std::size_t n) {
   // operator new goes through malloc below, which counts it.
@@ -28,6 +35,9 @@ void* counted_alloc(std::size_t n) {
 namespace bcnav::test {
 std::size_t heap_allocations() {
   return g_allocations.load(std::memory_order_relaxed);
+}
+std::size_t thread_heap_allocations() {
+  return t_allocations;
 }
 }  // namespace bcnav::test
 
@@ -60,23 +70,23 @@ void operator delete[](void* p, std::size_t) noexcept {
 // containers) is counted as well as operator new.
 extern "C" {
 void* malloc(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  count_allocation();
   return __libc_malloc(n);
 }
 void* calloc(std::size_t count, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  count_allocation();
   return __libc_calloc(count, n);
 }
 void* realloc(void* p, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  count_allocation();
   return __libc_realloc(p, n);
 }
 void* aligned_alloc(std::size_t alignment, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  count_allocation();
   return __libc_memalign(alignment, n);
 }
 int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  count_allocation();
   void* p = __libc_memalign(alignment, n);
   if (p == nullptr) return ENOMEM;
   *out = p;

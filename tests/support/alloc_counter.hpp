@@ -8,6 +8,7 @@
 
 namespace bcnav::test {
 
-std::size_t heap_allocations();  // total so far, in this thread and all others
+std::size_t heap_allocations();         // total so far, in this thread and all others
+std::size_t thread_heap_allocations();  // total so far, in the calling thread only
 
 }  // namespace bcnav::test

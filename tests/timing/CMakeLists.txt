@@ -3,3 +3,8 @@ bcnav_gtest(test_sim_realtime LABEL timing TIMEOUT 120
   SOURCES sim_realtime_test.cpp
   LIBS bcnav_lockstep_peer)
 add_dependencies(test_sim_realtime bcnav-sim)
+
+# The control loop's fixed-rate scheduler at 100 Hz on the host clock.
+bcnav_gtest(test_control_loop_timing LABEL timing TIMEOUT 60
+  SOURCES control_loop_timing_test.cpp
+  LIBS bcnav_control)

@@ -1,0 +1,285 @@
+// bcnav-controller: the robot's controller as a process. Composition only: it parses the
+// command line, makes the networks, the learner, a board (DDS or loopback), the event log and
+// the controller, runs the loop, and reports. Everything that allocates happens here, before
+// the loop starts or after it ends.
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+
+#include "app/console.hpp"
+#include "app/options.hpp"
+#include "control/controller.hpp"
+#include "control/realtime.hpp"
+#include "hal/dds/dds_board.hpp"
+#include "hal/loopback/loopback_board.hpp"
+#include "simulation/simulation.hpp"
+
+namespace {
+
+using namespace bcnav;
+using namespace bcnav::fw;
+
+std::atomic<bool> g_signalled{false};
+
+extern "C" void on_signal(int) {
+  g_signalled.store(true);
+}
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// A weights file must hold exactly the network the command line asks for.
+std::optional<std::string> load_weights(nn::Model& model, const std::string& path,
+                                        const app::Options& o) {
+  nn::Arch in_file;
+  if (!nn::read_weights_arch(path, in_file) && !(in_file == model.arch())) {
+    return "weights file " + path + " holds " + nn::describe(in_file) + ", but --net " +
+           nn::to_string(o.net) + " --cells " + cells::to_string(o.controller.labels.kind) +
+           " needs " + nn::describe(model.arch());
+  }
+  if (auto err = model.load(path)) return err->message;
+  return std::nullopt;
+}
+
+std::unique_ptr<control::Learner> make_learner(const app::Options& o, bool threaded) {
+  const int outputs = cells::cell_count(o.controller.labels.kind);
+  nn::NetworkOptions no;
+  no.seed = o.net_seed;
+  no.threads = o.nn_threads;
+  no.train = o.train;
+  auto master = nn::make_model(o.net, outputs, no);
+  if (!o.weights.empty()) {
+    if (auto err = load_weights(*master, o.weights, o)) throw std::invalid_argument(*err);
+    std::printf("[bcnav-controller] loaded %s (%s)\n", o.weights.c_str(),
+                nn::describe(master->arch()).c_str());
+  }
+  const bool int8 = o.controller.inference == control::Inference::kInt8;
+  if (!threaded) return std::make_unique<control::InlineLearner>(std::move(master), int8);
+  std::array<std::unique_ptr<nn::Model>, 3> spares;
+  for (auto& s : spares) s = nn::make_model(o.net, outputs, no);
+  return std::make_unique<control::ThreadedLearner>(std::move(master), std::move(spares), int8, [] {
+    const control::RealtimeResult r = control::lower_thread_priority();
+    if (!r.ok()) std::fprintf(stderr, "[bcnav-controller] learner thread: %s\n", r.message.data());
+  });
+}
+
+void write_stats(const std::string& path, const app::Options& o, const control::Controller& c,
+                 const control::LearnerStats& ls, double control_s, double wall_s) {
+  std::ofstream out(path);
+  const control::ControllerSummary& s = c.summary();
+  const control::StageStats& st = c.loop_stats();
+  out << "{\n"
+      << "  \"mode\": \"" << control::to_string(o.controller.mode) << "\",\n"
+      << "  \"cells\": \"" << cells::to_string(o.controller.labels.kind) << "\",\n"
+      << "  \"infer\": \"" << control::to_string(o.controller.inference) << "\",\n"
+      << "  \"policy\": \"" << control::to_string(o.controller.cnn_policy) << "\",\n"
+      << "  \"clock\": \"" << (o.lockstep ? "lockstep" : "realtime") << "\",\n"
+      << "  \"control_s\": " << control_s << ",\n"
+      << "  \"wall_s\": " << wall_s << ",\n"
+      << "  \"ticks\": " << s.ticks << ",\n"
+      << "  \"frames\": " << s.frames << ",\n"
+      << "  \"forwards\": " << s.forwards << ",\n"
+      << "  \"training_samples\": " << s.training_samples << ",\n"
+      << "  \"trained\": " << ls.samples << ",\n"
+      << "  \"dropped_samples\": " << ls.dropped << ",\n"
+      << "  \"weight_swaps\": " << ls.weight_swaps << ",\n"
+      << "  \"mean_frame_loss\": " << (s.loss_count ? s.loss_sum / double(s.loss_count) : 0.0)
+      << ",\n"
+      << "  \"train_loss_first20\": " << s.train_loss_first << ",\n"
+      << "  \"train_loss_last20\": " << s.train_loss_last << ",\n"
+      << "  \"interventions\": " << s.interventions << ",\n"
+      << "  \"contacts\": " << s.contacts << ",\n"
+      << "  \"failsafe_events\": " << s.failsafe_events << ",\n"
+      << "  \"failsafe_ticks\": " << s.failsafe_ticks << ",\n"
+      << "  \"overruns\": " << st.overruns() << ",\n"
+      << "  \"skipped_cycles\": " << st.skipped_cycles() << ",\n"
+      << "  \"drive_digest\": \"" << std::hex << s.drive_digest << std::dec << "\",\n"
+      << "  \"stages\": {";
+  for (std::size_t i = 0; i < st.stage_count(); ++i) {
+    const auto& t = st.stage(i);
+    out << (i ? ", " : "") << "\"" << st.stage_name(i) << "\": {\"mean_us\": " << t.us.mean()
+        << ", \"max_us\": " << t.us.max() << ", \"p99_us\": " << t.histogram.quantile_us(0.99)
+        << "}";
+  }
+  out << "},\n  \"faults\": {";
+  bool first = true;
+  c.monitor().for_each_count([&](control::Input in, control::Fault f, std::uint64_t n) {
+    out << (first ? "" : ", ") << "\"" << control::input_name(in) << ": " << control::fault_name(f)
+        << "\": " << n;
+    first = false;
+  });
+  out << "}\n}\n";
+}
+
+int run(const app::Options& o) {
+  const bool lockstep = o.lockstep;
+  const bool threaded_learner = !lockstep;  // lockstep trains inside the tick: reproducible
+  auto learner = make_learner(o, threaded_learner);
+
+  std::unique_ptr<hal::dds::DdsBoard> dds;
+  std::unique_ptr<hal::loopback::LoopbackBoard> loopback;
+  std::optional<hal::Board> board;
+  const auto patience = std::chrono::milliseconds(static_cast<long>(o.lockstep_patience_s * 1000));
+  if (o.board == app::BoardKind::kDds) {
+    hal::dds::DdsBoardOptions bo;
+    bo.domain = o.domain;
+    bo.lockstep = lockstep;
+    bo.lockstep_patience = patience;
+    dds = std::make_unique<hal::dds::DdsBoard>(bo);
+    board.emplace(dds->board());
+  } else {
+    sim::SimConfig sc;
+    sc.world = o.world;  // empty: the default world
+    sc.spawn = o.spawn;
+    sc.seed = o.sim_seed;
+    loopback = std::make_unique<hal::loopback::LoopbackBoard>(sc, patience);
+    board.emplace(loopback->board());
+  }
+  auto stop_board = [&] {
+    if (dds) dds->stop();
+    if (loopback) loopback->stop();
+  };
+
+  app::TeeTelemetry tee(board->telemetry);
+  hal::Board wired{board->clock,   board->scanner, board->camera, board->pose,
+                   board->contact, board->drive,   tee,           board->link};
+  control::EventLog log(o.log_path);
+
+  std::printf(
+      "[bcnav-controller] %s board, %s clock, cells %s, %s net, mode %s, CNN policy %s, %s "
+      "inference, %s learner, domain %d\n",
+      o.board == app::BoardKind::kDds ? "dds" : "loopback", lockstep ? "lockstep" : "realtime",
+      cells::to_string(o.controller.labels.kind), nn::to_string(o.net),
+      control::to_string(o.controller.mode), control::to_string(o.controller.cnn_policy),
+      control::to_string(o.controller.inference), threaded_learner ? "threaded" : "inline",
+      o.domain);
+  if (o.controller.mode != control::Mode::kTrainLaser &&
+      !cells::is_boundary(o.controller.labels.kind)) {
+    std::printf("[bcnav-controller] %s cells say nothing about walls: the laser drives\n",
+                cells::to_string(o.controller.labels.kind));
+  }
+  if (o.controller.mode == control::Mode::kTest && o.weights.empty()) {
+    std::printf("[bcnav-controller] warning: testing an untrained network (no --weights)\n");
+  }
+  std::fflush(stdout);
+
+  if (lockstep && o.board == app::BoardKind::kDds) {
+    std::printf("[bcnav-controller] waiting for the simulation's clock on domain %d...\n",
+                o.domain);
+    std::fflush(stdout);
+    int waited = 0;
+    while (!g_signalled.load() && wired.clock.sleep_until(0) == hal::Wake::kTimedOut) {
+      if (++waited % 10 == 0) {
+        std::printf(
+            "[bcnav-controller] still no simulation clock after %d s (is bcnav-sim "
+            "running on domain %d?)\n",
+            waited, o.domain);
+        std::fflush(stdout);
+      }
+    }
+    if (g_signalled.load()) {
+      std::printf("[bcnav-controller] signal before the simulation started: nothing to do\n");
+      return 0;
+    }
+  }
+  std::unique_ptr<nn::Model> untrained;
+  if (o.score_untrained) {
+    nn::NetworkOptions no;
+    no.seed = o.net_seed;
+    untrained = nn::make_model(o.net, cells::cell_count(o.controller.labels.kind), no);
+  }
+  control::Controller controller(wired, *learner, log, o.controller, untrained.get());
+  std::atomic<bool> stop{false};
+  app::Console console(
+      tee, o.print_every_s, g_signalled,
+      [&] {
+        std::printf("[bcnav-controller] signal: stopping\n");
+        std::fflush(stdout);
+        stop.store(true);
+        // Lockstep: wake the wait for the next tick now. Real time: the loop ends within a
+        // period and its last command, a stop, must still go out before the board stops.
+        if (lockstep) stop_board();
+      },
+      [&controller] { return controller.waits(); });
+  if (o.rt) {
+    const control::RealtimeResult r = control::enable_realtime(o.rt_priority);
+    std::printf("[bcnav-controller] --rt: %s\n", r.message.data());
+  }
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::int64_t ran_ns = controller.run(stop, static_cast<std::int64_t>(o.duration_s * 1e9));
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  // Leave the robot stopped: the last command it hears is a stop.
+  hal::DriveCommand halt;
+  halt.stamp_ns = wired.clock.now_ns();
+  halt.stop = true;
+  if (!lockstep) wired.drive.write(halt);
+  learner->stop();
+  console.stop();
+  stop_board();
+
+  std::printf("\n[bcnav-controller] ran %.2f s of control time in %.2f s wall (%.1fx)\n",
+              static_cast<double>(ran_ns) * 1e-9, wall_s,
+              wall_s > 0 ? static_cast<double>(ran_ns) * 1e-9 / wall_s : 0.0);
+  control::print_table(controller.loop_stats(), stdout);
+  const control::ControllerSummary& s = controller.summary();
+  const control::LearnerStats ls = learner->stats();
+  std::printf(
+      "frames %llu, inferences %llu, training samples %llu (trained %llu, dropped %llu), "
+      "interventions %u, contacts %u, failsafe %llu times / %llu ticks\n",
+      static_cast<unsigned long long>(s.frames), static_cast<unsigned long long>(s.forwards),
+      static_cast<unsigned long long>(s.training_samples),
+      static_cast<unsigned long long>(ls.samples), static_cast<unsigned long long>(ls.dropped),
+      s.interventions, s.contacts, static_cast<unsigned long long>(s.failsafe_events),
+      static_cast<unsigned long long>(s.failsafe_ticks));
+  if (s.loss_count > 0) {
+    std::printf("mean loss per frame %.4f; training loss first 20 samples %.4f, last 20 %.4f\n",
+                s.loss_sum / static_cast<double>(s.loss_count), s.train_loss_first,
+                s.train_loss_last);
+  }
+  std::array<char, 2048> faults{};
+  if (controller.monitor().format_counts(faults) > 0)
+    std::printf("input faults:\n%s", faults.data());
+  if (log.enabled()) {
+    std::printf("event log %s: %llu records (%llu dropped)\n", o.log_path.c_str(),
+                static_cast<unsigned long long>(log.written()),
+                static_cast<unsigned long long>(log.dropped()));
+  }
+
+  int code = 0;
+  if (!o.save_weights.empty()) {
+    if (auto err = learner->master().save(o.save_weights)) {
+      std::fprintf(stderr, "[bcnav-controller] cannot save weights: %s\n", err->message.c_str());
+      code = 1;
+    } else {
+      std::printf("weights saved to %s\n", o.save_weights.c_str());
+    }
+  }
+  if (!o.stats_path.empty())
+    write_stats(o.stats_path, o, controller, ls, static_cast<double>(ran_ns) * 1e-9, wall_s);
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  app::Options options;
+  int exit_code = 0;
+  if (!app::parse_options(argc, argv, options, exit_code)) return exit_code;
+  install_signal_handlers();
+  try {
+    return run(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bcnav-controller: %s\n", e.what());
+    return 2;
+  }
+}

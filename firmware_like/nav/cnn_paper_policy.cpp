@@ -1,0 +1,36 @@
+#include "nav/cnn_paper_policy.hpp"
+
+#include <cmath>
+#include <cstddef>
+
+#include "cells/angles.hpp"
+#include "cells/boundary.hpp"
+
+namespace bcnav::fw::nav {
+
+bool is_front_cell(int t, int d, double half_angle_rad) {
+  return std::abs(cells::wrap_pi(cells::cell_direction(t, d))) <= half_angle_rad + 1e-9;
+}
+
+CnnPaperPolicy::CnnPaperPolicy(const CnnPaperPolicyConfig& config)
+    : config_(config), motion_(config.forward_mps, config.turn_rps, config.seed) {}
+
+Twist CnnPaperPolicy::step(std::span<const float> activations, double /*dt_s*/) {
+  const int d = static_cast<int>(activations.size());
+  double all = 0.0;
+  double front = 0.0;
+  int n_front = 0;
+  for (int t = 0; t < d; ++t) {
+    const double a = static_cast<double>(activations[static_cast<std::size_t>(t)]);
+    all += a;
+    if (is_front_cell(t, d, config_.front_cells_half_angle_rad)) {
+      front += a;
+      ++n_front;
+    }
+  }
+  // NaN anywhere makes the comparison false; `!(front <= all)` turns that into blocked.
+  blocked_ = d == 0 || n_front == 0 || !(front / n_front <= all / d);
+  return motion_.step(blocked_);
+}
+
+}  // namespace bcnav::fw::nav
