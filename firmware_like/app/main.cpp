@@ -12,6 +12,7 @@
 #include "app/options.hpp"
 #include "control/controller.hpp"
 #include "control/realtime.hpp"
+#include "hal/common/monotonic.hpp"
 #include "hal/dds/dds_board.hpp"
 #include "hal/loopback/loopback_board.hpp"
 #include "simulation/simulation.hpp"
@@ -139,6 +140,10 @@ int run(const app::Options& o) {
     sc.world = o.world;  // empty: the default world
     sc.spawn = o.spawn;
     sc.seed = o.sim_seed;
+    // The in-process camera renders what the network takes (128 x 128 for --net small); over
+    // DDS the simulation's --camera-width/--camera-height must match, or the failsafe says so.
+    sc.camera.width = learner->master().arch().in_w;
+    sc.camera.height = learner->master().arch().in_h;
     loopback = std::make_unique<hal::loopback::LoopbackBoard>(sc, patience);
     board.emplace(loopback->board());
   }
@@ -213,10 +218,9 @@ int run(const app::Options& o) {
     std::printf("[bcnav-controller] --rt: %s\n", r.message.data());
   }
 
-  const auto wall0 = std::chrono::steady_clock::now();
+  const std::int64_t wall0 = hal::monotonic_ns();  // the host clock, for the summary only
   const std::int64_t ran_ns = controller.run(stop, static_cast<std::int64_t>(o.duration_s * 1e9));
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall_s = static_cast<double>(hal::monotonic_ns() - wall0) * 1e-9;
 
   // Leave the robot stopped: the last command it hears is a stop.
   hal::DriveCommand halt;
@@ -248,7 +252,8 @@ int run(const app::Options& o) {
   }
   std::array<char, 2048> faults{};
   if (controller.monitor().format_counts(faults) > 0)
-    std::printf("input faults:\n%s", faults.data());
+    std::printf("input faults (episodes; the start-up wait for each first sample is one):\n%s",
+                faults.data());
   if (log.enabled()) {
     std::printf("event log %s: %llu records (%llu dropped)\n", o.log_path.c_str(),
                 static_cast<unsigned long long>(log.written()),

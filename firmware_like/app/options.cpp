@@ -63,8 +63,18 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
   app.add_option("--train-rate", c.train_rate_hz, "training samples per second")
       ->check(CLI::Range(0.01, 100.0))
       ->capture_default_str();
-  app.add_option("--lr", o.train.learning_rate, "SGD learning rate")
-      ->check(CLI::Range(1e-7, 1.0))
+  app.add_option("--lr", o.train.learning_rate, "SGD learning rate (0, 1]")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double v = 0.0;
+            try {
+              v = std::stod(text);
+            } catch (const std::exception&) {
+              return "not a number: " + text;
+            }
+            return v > 0.0 && v <= 1.0 ? "" : "must be in (0, 1], got " + text;
+          },
+          "(0, 1]"))
       ->capture_default_str();
   app.add_option("--momentum", o.train.momentum, "Nesterov momentum")
       ->check(CLI::Range(0.0, 0.999))

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -206,6 +208,65 @@ TEST(ControllerRealtime, FollowsTheWallClockWithTheLearnerOnItsOwnThread) {
   EXPECT_LT(json_int(stats, "failsafe_ticks"), 100) << stats << read_file(clog);
   EXPECT_LE(json_int(stats, "failsafe_events"), 2) << stats << read_file(clog);
   EXPECT_TRUE(std::isfinite(json_number(stats, "mean_frame_loss"))) << stats;
+}
+
+TEST(ControllerSignals, SigtermStopsCleanlyAndSavesTheWeights) {
+  const std::string weights = temp_path("sigterm.bcnw");
+  const std::string log = temp_path("sigterm.log");
+  const std::string events = temp_path("sigterm_events.csv");
+  ChildProcess c(
+      "bcnav-controller",
+      {"--hal", "loopback", "--print-every", "0", "--save-weights", weights, "--log", events}, log);
+  // Until it has trained at least once (the log's first train record).
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  while (read_file(events).find("\ntrain,") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(100ms);
+  }
+  c.signal(SIGTERM);
+  EXPECT_EQ(c.wait(60s), 0) << read_file(log);
+  EXPECT_NE(read_file(log).find("signal: stopping"), std::string::npos) << read_file(log);
+  EXPECT_NE(read_file(log).find("weights saved"), std::string::npos) << read_file(log);
+  ASSERT_TRUE(std::filesystem::exists(weights));
+  // The saved file loads into the same network.
+  ChildProcess again(
+      "bcnav-controller",
+      {"--hal", "loopback", "--print-every", "0", "--duration", "0.5", "--weights", weights},
+      temp_path("sigterm_reload.log"));
+  EXPECT_EQ(again.wait(120s), 0) << read_file(temp_path("sigterm_reload.log"));
+}
+
+TEST(ControllerWeights, AFileOfAnotherNetworkOrADamagedOneIsRefusedNamingWhy) {
+  const std::string b12 = temp_path("b12.bcnw");
+  {
+    ChildProcess save("bcnav-controller",
+                      {"--hal", "loopback", "--cells", "b12", "--duration", "0.5", "--print-every",
+                       "0", "--save-weights", b12},
+                      temp_path("save.log"));
+    ASSERT_EQ(save.wait(120s), 0) << read_file(temp_path("save.log"));
+  }
+  {
+    const std::string log = temp_path("wrong_arch.log");
+    ChildProcess load("bcnav-controller",
+                      {"--hal", "loopback", "--cells", "b8", "--duration", "0.5", "--print-every",
+                       "0", "--weights", b12},
+                      log);
+    EXPECT_EQ(load.wait(120s), 2) << read_file(log);
+    const std::string out = read_file(log);
+    EXPECT_NE(out.find("holds paper_arch(12)"), std::string::npos) << out;
+    EXPECT_NE(out.find("needs paper_arch(8)"), std::string::npos) << out;
+  }
+  {
+    // Cut the file short: the loader says it is truncated, and the controller does not start.
+    std::filesystem::resize_file(b12, std::filesystem::file_size(b12) / 2);
+    const std::string log = temp_path("truncated.log");
+    ChildProcess load("bcnav-controller",
+                      {"--hal", "loopback", "--cells", "b12", "--duration", "0.5", "--print-every",
+                       "0", "--weights", b12},
+                      log);
+    EXPECT_EQ(load.wait(120s), 2) << read_file(log);
+    EXPECT_NE(read_file(log).find("truncated"), std::string::npos) << read_file(log);
+  }
 }
 
 }  // namespace
