@@ -101,6 +101,7 @@ void write_stats(const std::string& path, const app::Options& o, const control::
       << "  \"failsafe_ticks\": " << s.failsafe_ticks << ",\n"
       << "  \"overruns\": " << st.overruns() << ",\n"
       << "  \"skipped_cycles\": " << st.skipped_cycles() << ",\n"
+      << "  \"clock_restarts\": " << s.clock_restarts << ",\n"
       << "  \"drive_digest\": \"" << std::hex << s.drive_digest << std::dec << "\",\n"
       << "  \"stages\": {";
   for (std::size_t i = 0; i < st.stage_count(); ++i) {

@@ -127,12 +127,23 @@ std::int64_t Controller::run(const std::atomic<bool>& stop, std::int64_t duratio
       // Lockstep, and the simulation has not reached the deadline: say so, keep waiting.
       waits_.fetch_add(1, std::memory_order_relaxed);
       monitor_.check_link(board_.link.state());
+      // Unless its time went back: a restarted simulation begins again at 0 and waits for an
+      // answer to its first tick. Follow it (policies, network and statistics carry on).
+      const std::int64_t now = clock.now_ns();
+      if (clock.lockstep() && now + period_ns_ < loop_.deadline_ns()) {
+        ++summary_.clock_restarts;
+        loop_.rebase(now);
+        next_status_ns_ = now;
+        last_train_ns_ = now;
+        trained_once_ = false;
+      }
       continue;
     }
     now_ns_ = clock.now_ns();
+    const std::int64_t due = loop_.deadline_ns();
     tick();
     loop_.finish();
-    ran = loop_.deadline_ns() - start;
+    ran += loop_.deadline_ns() - due;  // one period, or more when cycles were skipped
     // The last tick is the one before the deadline that reaches the duration: a run of
     // duration D at period P answers exactly D / P ticks.
     if (duration_ns > 0 && ran >= duration_ns) break;

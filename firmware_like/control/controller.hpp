@@ -83,7 +83,8 @@ struct ControllerSummary {
   std::uint64_t loss_count = 0;
   double train_loss_first = 0.0;  // training loss: mean over the first and last 20 samples
   double train_loss_last = 0.0;
-  std::uint64_t drive_digest = 0;  // FNV-1a over every drive command written
+  std::uint64_t drive_digest = 0;    // FNV-1a over every drive command written
+  std::uint64_t clock_restarts = 0;  // lockstep: the simulation restarted (its time went back)
 };
 
 class Controller {

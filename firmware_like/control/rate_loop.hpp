@@ -36,6 +36,13 @@ class RateLoop {
   // Deadline 0 is first_deadline_ns. Clears the counters and statistics (not the stage names).
   void start(std::int64_t first_deadline_ns);
 
+  // Moves the grid so that the next deadline is first_deadline_ns, keeping every statistic
+  // and counter (lockstep: the simulation restarted and its time began again from 0).
+  void rebase(std::int64_t first_deadline_ns) {
+    start_ns_ = first_deadline_ns;
+    index_ = 0;
+  }
+
   // Sleeps until the current deadline. kReached: the tick runs now; its start jitter (now -
   // deadline) is recorded. kTimedOut: the deadline was not reached (lockstep: the simulation
   // is late); call wait() again for the same deadline, nothing is counted. kStopped: shut down.

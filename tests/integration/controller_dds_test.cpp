@@ -179,6 +179,35 @@ TEST(ControllerLockstep, WaitsForALateSimulationAndSaysSo) {
   EXPECT_EQ(sim.wait(30s), 0);
 }
 
+TEST(ControllerLockstep, FollowsASimulationThatRestarts) {
+  const int domain = test::test_domain(47);
+  const std::string cstats = temp_path("restart_controller.json");
+  const std::string clog = temp_path("restart_controller.log");
+  ChildProcess controller(
+      "bcnav-controller",
+      {"--domain", std::to_string(domain), "--clock", "lockstep", "--duration", "6", "--stats",
+       cstats, "--print-every", "0", "--lockstep-patience", "0.5"},
+      clog);
+  {
+    ChildProcess first("bcnav-sim",
+                       {"--domain", std::to_string(domain), "--clock", "lockstep", "--duration",
+                        "3", "--print-every", "0"},
+                       temp_path("restart_sim1.log"));
+    ASSERT_EQ(first.wait(120s), 0) << read_file(temp_path("restart_sim1.log"));
+  }
+  // A new simulation: its time starts again at 0, and the controller must answer it.
+  ChildProcess second("bcnav-sim",
+                      {"--domain", std::to_string(domain), "--clock", "lockstep", "--duration",
+                       "10", "--print-every", "0"},
+                      temp_path("restart_sim2.log"));
+  EXPECT_EQ(controller.wait(120s), 0) << read_file(clog);
+  second.signal(SIGTERM);
+  second.wait(20s);
+  const std::string stats = read_file(cstats);
+  EXPECT_EQ(json_int(stats, "clock_restarts"), 1) << stats << read_file(clog);
+  EXPECT_EQ(json_int(stats, "ticks"), 120) << stats;  // 3 s with each simulation
+}
+
 TEST(ControllerRealtime, FollowsTheWallClockWithTheLearnerOnItsOwnThread) {
   const int domain = test::test_domain(45);
   const std::string cstats = temp_path("rt_controller.json");

@@ -37,6 +37,12 @@ class FakeClock final : public hal::Clock {
   explicit FakeClock(std::int64_t period_ns) : period_ns_(period_ns) {}
   std::int64_t now_ns() override { return now_; }
   hal::Wake sleep_until(std::int64_t t) override {
+    if (restart_at_ns >= 0 && t >= restart_at_ns) {
+      // A lockstep simulation that restarted: time is back at 0 and the deadline unreached.
+      restart_at_ns = -1;
+      now_ = 0;
+      return hal::Wake::kTimedOut;
+    }
     if (t > now_) now_ = t;
     if (before_tick) before_tick(now_);
     return hal::Wake::kReached;
@@ -46,6 +52,8 @@ class FakeClock final : public hal::Clock {
   std::int64_t period_ns() const override { return period_ns_; }
   // Called when the loop wakes for a tick, with the tick's time: the test offers the samples.
   std::function<void(std::int64_t)> before_tick;
+  // When set, the first sleep to this time or later finds the simulation restarted.
+  std::int64_t restart_at_ns = -1;
 
  private:
   std::int64_t period_ns_;

@@ -216,6 +216,18 @@ TEST(Controller, Int8InferenceFollowsTheFloatNetwork) {
   }
 }
 
+TEST(Controller, FollowsALockstepSimulationThatRestarted) {
+  Harness h;
+  h.fake.clock.restart_at_ns = 20 * kPeriod;  // after 20 ticks the simulation starts again
+  h.run(30);
+  EXPECT_EQ(h.controller->summary().clock_restarts, 1u);
+  ASSERT_EQ(h.fake.drive.commands.size(), 30u);
+  EXPECT_EQ(h.command(19).stamp_ns, 19 * kPeriod);
+  EXPECT_EQ(h.command(20).stamp_ns, 0) << "the first answer after the restart is for tick 0";
+  EXPECT_EQ(h.command(29).stamp_ns, 9 * kPeriod);
+  EXPECT_EQ(h.controller->loop_stats().overruns(), 0u);
+}
+
 TEST(Controller, ARunIsReproducible) {
   auto run_once = [] {
     auto config = Harness::default_config();
