@@ -87,7 +87,9 @@ struct LoopbackBoard::Impl {
   void sense(std::int64_t stamp, std::uint64_t& scan_seq, std::uint64_t& frame_seq,
              std::uint64_t& pose_seq) {
     const sim::RobotState st = simulation.state();
-    if (!faults.freeze_scan.load()) {
+    const std::uint64_t tick = simulation.tick();
+    const bool faulty = tick >= faults.from_tick.load() && tick < faults.until_tick.load();
+    if (!(faulty && faults.freeze_scan.load())) {
       ScanData& s = scans.back();
       const auto& lc = simulation.laser().config();
       s.stamp_ns = stamp;
@@ -98,8 +100,8 @@ struct LoopbackBoard::Impl {
       s.range_max_m = static_cast<float>(lc.range_max_m);
       s.count = static_cast<std::uint32_t>(lc.rays);
       simulation.scan(std::span<float>(s.ranges_m.data(), s.count));
-      if (faults.nan_range.load()) s.ranges_m[0] = std::nanf("");
-      if (faults.negative_range.load()) s.ranges_m[0] = -1.0f;
+      if (faulty && faults.nan_range.load()) s.ranges_m[0] = std::nanf("");
+      if (faulty && faults.negative_range.load()) s.ranges_m[0] = -1.0f;
       scans.publish();
     }
     PoseData& p = poses.back();
@@ -111,7 +113,7 @@ struct LoopbackBoard::Impl {
     p.forward_mps = st.forward_mps;
     p.yaw_rate_rps = st.yaw_rate_rps;
     poses.publish();
-    if (simulation.camera_due() && !faults.freeze_camera.load()) {
+    if (simulation.camera_due() && !(faulty && faults.freeze_camera.load())) {
       ImageData& f = frames.back();
       const auto& cc = simulation.camera().config();
       f.stamp_ns = stamp;
@@ -122,7 +124,7 @@ struct LoopbackBoard::Impl {
       f.step_bytes = static_cast<std::uint16_t>(cc.width * 3);
       f.encoding = PixelEncoding::kRgb8;
       simulation.render(std::span<std::uint8_t>(f.data.data(), simulation.camera().bytes()));
-      if (faults.small_frame.load()) {
+      if (faulty && faults.small_frame.load()) {
         f.width = static_cast<std::uint16_t>(f.width / 2);
         f.height = static_cast<std::uint16_t>(f.height / 2);
         f.step_bytes = static_cast<std::uint16_t>(f.width * 3);

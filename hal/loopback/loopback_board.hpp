@@ -23,13 +23,17 @@ struct SimConfig;
 
 namespace bcnav::hal::loopback {
 
-// Faults the simulation thread applies to what it publishes, from the next tick on.
+// Faults the simulation thread applies to what it publishes, for the simulation ticks in
+// [from_tick, until_tick). A window in the future makes an injection exact: the simulation
+// thread may already have sensed the tick after the last one answered.
 struct InjectedFaults {
   std::atomic<bool> freeze_scan{false};     // stop publishing scans
   std::atomic<bool> freeze_camera{false};   // stop publishing frames
   std::atomic<bool> nan_range{false};       // ray 0 reads NaN
   std::atomic<bool> negative_range{false};  // ray 0 reads -1
   std::atomic<bool> small_frame{false};     // frames claim half the width and height
+  std::atomic<std::uint64_t> from_tick{0};
+  std::atomic<std::uint64_t> until_tick{~std::uint64_t{0}};
 };
 
 struct LoopbackStats {

@@ -57,37 +57,46 @@ TEST(Loopback, RunsInLockstepWithTheController) {
 
 TEST(Loopback, AFrozenScannerStopsTheRobotAndFreshScansResume) {
   Rig r;
-  r.run(20);
+  // No scans at simulation ticks 25..34.
+  r.board.faults().from_tick = 25;
+  r.board.faults().until_tick = 35;
   r.board.faults().freeze_scan = true;
-  r.run(10);
+  r.run(50);
   const auto& s = r.controller->summary();
-  // Stale after 2 periods: the 3rd tick without a scan stops the robot, and so on to the end.
+  // Stale after 2 periods: the newest scan is from tick 24, so ticks 27..34 are held (8 ticks);
+  // the fresh scan of tick 35 releases the robot on that tick.
   EXPECT_EQ(s.failsafe_ticks, 8u);
-  EXPECT_EQ(r.controller->monitor().count(Input::kScanner, Fault::kStale), 1u);
-  r.board.faults().freeze_scan = false;
-  r.run(10);
-  EXPECT_EQ(s.failsafe_ticks, 8u) << "driving again from the first fresh scan";
   EXPECT_EQ(s.failsafe_events, 1u);
+  EXPECT_EQ(r.controller->monitor().count(Input::kScanner, Fault::kStale), 1u);
 }
 
 TEST(Loopback, InjectedBadSamplesAreNamed) {
-  Rig r;
-  r.run(10);
-  r.board.faults().nan_range = true;
-  r.run(2);
-  r.board.faults().nan_range = false;
-  r.board.faults().negative_range = true;
-  r.run(2);
-  r.board.faults().negative_range = false;
-  r.board.faults().small_frame = true;
-  r.run(4);
-  r.board.faults().small_frame = false;
-  r.run(6);
-  const auto& m = r.controller->monitor();
-  EXPECT_GE(m.count(Input::kScanner, Fault::kNanRange), 1u);
-  EXPECT_GE(m.count(Input::kScanner, Fault::kNegativeRange), 1u);
-  EXPECT_GE(m.count(Input::kCamera, Fault::kWrongImageSize), 1u);
-  EXPECT_TRUE(m.ok()) << m.reason();
+  struct Case {
+    const char* what;
+    std::atomic<bool> hal::loopback::InjectedFaults::*flag;
+    Input input;
+    Fault fault;
+  };
+  const Case cases[] = {
+      {"NaN range", &hal::loopback::InjectedFaults::nan_range, Input::kScanner, Fault::kNanRange},
+      {"negative range", &hal::loopback::InjectedFaults::negative_range, Input::kScanner,
+       Fault::kNegativeRange},
+      {"small frame", &hal::loopback::InjectedFaults::small_frame, Input::kCamera,
+       Fault::kWrongImageSize},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    Rig r;
+    r.board.faults().from_tick = 10;  // two frames (ticks 10 and 12), three scans
+    r.board.faults().until_tick = 13;
+    (r.board.faults().*c.flag) = true;
+    r.run(20);
+    const auto& m = r.controller->monitor();
+    EXPECT_EQ(m.count(c.input, c.fault), c.input == Input::kCamera ? 2u : 3u);
+    EXPECT_TRUE(m.ok()) << m.reason();
+    // A bad scan holds the robot on its own tick; a bad frame until the next good one.
+    EXPECT_EQ(r.controller->summary().failsafe_ticks, c.input == Input::kCamera ? 4u : 3u);
+  }
 }
 
 }  // namespace
