@@ -124,13 +124,30 @@ void InputMonitor::judge_age(Input input, std::int64_t now_ns) {
   }
 }
 
+void InputMonitor::conclude(Input input, bool fresh, Fault bad, std::int64_t stamp_ns,
+                            std::int64_t now_ns) {
+  State& st = state(input);
+  if (fresh) {
+    if (bad != Fault::kNone) {
+      raise(input, bad, true);
+      update_reason();
+      return;
+    }
+    if (is_sample_fault(st.fault)) st.fault = Fault::kNone;  // stale stays one episode
+    st.received = true;
+    st.newest_stamp_ns = stamp_ns;
+  }
+  judge_age(input, now_ns);
+  update_reason();
+}
+
 void InputMonitor::check_scan(const hal::ScanData& s, bool fresh, std::int64_t now_ns) {
   constexpr Input kIn = Input::kScanner;
   State& st = state(kIn);
+  Fault bad = Fault::kNone;
   if (fresh) {
     FixedText t(st.text);
     t.str("scanner: ");
-    Fault bad = Fault::kNone;
     if (s.count == 0) {
       bad = Fault::kBadRayCount;
       t.str("no rays");
@@ -180,26 +197,17 @@ void InputMonitor::check_scan(const hal::ScanData& s, bool fresh, std::int64_t n
         break;
       }
     }
-    if (bad != Fault::kNone) {
-      raise(kIn, bad, true);
-      update_reason();
-      return;
-    }
-    if (is_sample_fault(st.fault)) st.fault = Fault::kNone;  // stale stays one episode
-    st.received = true;
-    st.newest_stamp_ns = s.stamp_ns;
   }
-  judge_age(kIn, now_ns);
-  update_reason();
+  conclude(kIn, fresh, bad, s.stamp_ns, now_ns);
 }
 
 void InputMonitor::check_image(const hal::ImageData& s, bool fresh, std::int64_t now_ns) {
   constexpr Input kIn = Input::kCamera;
   State& st = state(kIn);
+  Fault bad = Fault::kNone;
   if (fresh) {
     FixedText t(st.text);
     t.str("camera: ");
-    Fault bad = Fault::kNone;
     const std::uint64_t min_step = std::uint64_t{s.width} * 3;
     if (s.width != config_.image_width || s.height != config_.image_height) {
       bad = Fault::kWrongImageSize;
@@ -230,22 +238,14 @@ void InputMonitor::check_image(const hal::ImageData& s, bool fresh, std::int64_t
           .num(std::uint64_t{hal::kMaxImageBytes})
           .str("-byte frame");
     }
-    if (bad != Fault::kNone) {
-      raise(kIn, bad, true);
-      update_reason();
-      return;
-    }
-    if (is_sample_fault(st.fault)) st.fault = Fault::kNone;
-    st.received = true;
-    st.newest_stamp_ns = s.stamp_ns;
   }
-  judge_age(kIn, now_ns);
-  update_reason();
+  conclude(kIn, fresh, bad, s.stamp_ns, now_ns);
 }
 
 void InputMonitor::check_pose(const hal::PoseData& s, bool fresh, std::int64_t now_ns) {
   constexpr Input kIn = Input::kPose;
   State& st = state(kIn);
+  Fault bad = Fault::kNone;
   if (fresh) {
     const std::array<std::pair<const char*, double>, 5> fields = {{{"x", s.x_m},
                                                                    {"y", s.y_m},
@@ -255,16 +255,11 @@ void InputMonitor::check_pose(const hal::PoseData& s, bool fresh, std::int64_t n
     for (const auto& [name, v] : fields) {
       if (std::isfinite(v)) continue;
       FixedText(st.text).str("pose: ").str(name).str(std::isnan(v) ? " is NaN" : " is Inf");
-      raise(kIn, Fault::kNonFinitePose, true);
-      update_reason();
-      return;
+      bad = Fault::kNonFinitePose;
+      break;
     }
-    if (is_sample_fault(st.fault)) st.fault = Fault::kNone;
-    st.received = true;
-    st.newest_stamp_ns = s.stamp_ns;
   }
-  judge_age(kIn, now_ns);
-  update_reason();
+  conclude(kIn, fresh, bad, s.stamp_ns, now_ns);
 }
 
 void InputMonitor::check_link(hal::LinkState link) {

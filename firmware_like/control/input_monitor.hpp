@@ -135,6 +135,9 @@ class InputMonitor {
   void clear(Input input);
   // After a check without a usable fresh sample: never received, stale or still fine.
   void judge_age(Input input, std::int64_t now_ns);
+  // The end of every sample check: a bad fresh sample raises its fault (its text is already
+  // written); a good one refreshes the input's age; then the age is judged.
+  void conclude(Input input, bool fresh, Fault bad, std::int64_t stamp_ns, std::int64_t now_ns);
   void update_reason();
 
   MonitorConfig config_;
