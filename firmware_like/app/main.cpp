@@ -247,9 +247,13 @@ int run(const app::Options& o) {
       s.interventions, s.contacts, static_cast<unsigned long long>(s.failsafe_events),
       static_cast<unsigned long long>(s.failsafe_ticks));
   if (s.loss_count > 0) {
-    std::printf("mean loss per frame %.4f; training loss first 20 samples %.4f, last 20 %.4f\n",
-                s.loss_sum / static_cast<double>(s.loss_count), s.train_loss_first,
-                s.train_loss_last);
+    std::printf("mean loss per frame (prediction against the laser's labels) %.4f\n",
+                s.loss_sum / static_cast<double>(s.loss_count));
+  }
+  if (ls.samples > 0) {
+    std::printf(
+        "training loss (before each sample's update): first 20 samples %.4f, last 20 %.4f\n",
+        s.train_loss_first, s.train_loss_last);
   }
   std::array<char, 2048> faults{};
   if (controller.monitor().format_counts(faults) > 0)
