@@ -120,15 +120,19 @@ class DdsAlloc : public ::testing::TestWithParam<Variant> {};
 
 TEST_P(DdsAlloc, ControlThreadAllocatesNothingAgainstBcnavSim) {
   const Variant v = GetParam();
-  const int domain = test_domain(v.inference == control::Inference::kInt8 ? 31 : 32);
+  const int domain = test_domain();
   hal::dds::DdsBoard dds({.domain = domain, .lockstep_patience = 20s});
+  // The simulation runs exactly the ticks the controller answers and then exits by itself: a
+  // peer killed while it shares memory with this process is what Fast DDS copes with worst.
+  const std::string sim_log = temp_path("controller_alloc_sim.log");
   ChildProcess sim("bcnav-sim",
                    {"--domain", std::to_string(domain), "--clock", "lockstep", "--duration",
-                    std::to_string((kWarmup + kMeasured + 20) * 0.05), "--print-every", "0"},
-                   temp_path("controller_alloc_sim.log"));
+                    std::to_string((kWarmup + kMeasured) * 0.05), "--print-every", "0"},
+                   sim_log);
   control::ControllerSummary s;
   EXPECT_EQ(measure(dds.board(), v, s), 0u);
   expect_real_work(s, v);
+  EXPECT_EQ(sim.wait(60s), 0) << read_file(sim_log);
   dds.stop();
 }
 

@@ -143,13 +143,14 @@ constexpr std::uint8_t kAll =
     msg::PUBLISHED_SCAN | msg::PUBLISHED_POSE | msg::PUBLISHED_CAMERA | msg::PUBLISHED_CONTACT;
 
 TEST(DdsBoardFake, LockstepReleasesATickOnlyWithAllItsSamples) {
-  DdsBoard dds({.domain = test::test_domain(11), .lockstep_patience = 150ms, .session = 4242});
+  const int domain = test::test_domain(11);
+  DdsBoard dds({.domain = domain, .lockstep_patience = 150ms, .session = 4242});
   Board b = dds.board();
   EXPECT_TRUE(b.clock.lockstep());
   EXPECT_EQ(dds.session(), 4242u);
   EXPECT_EQ(b.link.state(), LinkState::kWaiting);
 
-  auto sim = std::make_unique<FakeSim>(test::test_domain(11));
+  auto sim = std::make_unique<FakeSim>(domain);
   ASSERT_TRUE(eventually([&] { return sim->all_matched(); })) << "no discovery";
   ASSERT_TRUE(eventually([&] { return b.link.state() == LinkState::kConnected; }));
 

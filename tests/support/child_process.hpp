@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,10 +31,22 @@ inline std::string bin_dir() {
   return d;
 }
 
-// A DDS domain of its own for each test process, so tests can run side by side.
+// A DDS domain no other test on this machine is using: each call claims one with an exclusive
+// lock file under the temporary folder, held until the process exits. (A domain derived from
+// the pid alone collided now and then between tests that ctest runs side by side.) `offset`
+// only spreads the starting point of the search.
 inline int test_domain(int offset = 0) {
-  return 100 + static_cast<int>(
-                   (static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(offset)) % 100u);
+  const unsigned start = static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(offset);
+  for (unsigned i = 0; i < 100; ++i) {
+    const int domain = 100 + static_cast<int>((start + i) % 100u);
+    const auto lock = std::filesystem::temp_directory_path() /
+                      ("bcnav-test-domain-" + std::to_string(domain) + ".lock");
+    const int fd = open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) return domain;  // fd stays open: the lock is held
+    close(fd);
+  }
+  throw std::runtime_error("no free DDS domain in 100..199 for this test");
 }
 
 inline std::string read_file(const std::string& path) {
