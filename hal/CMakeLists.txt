@@ -7,3 +7,4 @@ target_link_libraries(bcnav_hal INTERFACE Threads::Threads)
 
 add_subdirectory(dds)       # bcnav_hal_dds: Fast DDS readers and writers (bcnav-sim, a robot)
 add_subdirectory(loopback)  # bcnav_hal_loopback: the simulation in the same process
+add_subdirectory(replay)  # bcnav_hal_replay: a recording played back tick by tick

@@ -44,10 +44,24 @@ target_include_directories(bcnav_msgs SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/
 target_link_libraries(bcnav_msgs PUBLIC fastrtps fastcdr)
 set_target_properties(bcnav_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(bcnav_wire STATIC wire/topics.cpp wire/participant.cpp)
+# The self-contained OMG IDL text of each type (MCAP "omgidl" schemas), generated from the
+# .idl files above at build time: wire/schema_text.cmake.
+set(schema_text_inc ${CMAKE_CURRENT_BINARY_DIR}/gen/wire/schema_text.inc)
+add_custom_command(
+  OUTPUT ${schema_text_inc}
+  COMMAND ${CMAKE_COMMAND} -DIDL_DIR=${CMAKE_CURRENT_SOURCE_DIR} "-DIDL_FILES=${BCNAV_IDL_FILES}"
+          -DOUT=${schema_text_inc} -P ${CMAKE_CURRENT_SOURCE_DIR}/wire/schema_text.cmake
+  DEPENDS ${idl_paths} ${CMAKE_CURRENT_SOURCE_DIR}/wire/schema_text.cmake
+  COMMENT "schema_text: embedding the IDL text of the wire types"
+  VERBATIM)
+
+add_library(bcnav_wire STATIC wire/topics.cpp wire/participant.cpp wire/schema_text.cpp
+            ${schema_text_inc})
 target_include_directories(bcnav_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(bcnav_wire PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen/wire)
 target_link_libraries(bcnav_wire PUBLIC bcnav_msgs)
 bcnav_project_target(bcnav_wire)
 
 # The IDL text ships with the binaries: bcnav-topic info and bcnav-record embed it as schema.
 install(FILES ${BCNAV_IDL_FILES} DESTINATION share/bcnav/idl)
+add_subdirectory(mcap)  # bcnav_mcap: MCAP recordings of the wire

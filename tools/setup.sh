@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package that bcnav's build, tests and tools need. Idempotent, and
-# silent when everything is already there. Run as root or with sudo available.
+# silent when everything is already there. Run as root or with sudo available. Also installs
+# the JavaScript check of the MCAP recordings (tests/js: npm ci) when its lock file changed.
 #
 #   --peers   also the benchmark peers of `bcnav-bench nn` (CMake option BCNAV_PEERS): libtorch,
 #             OpenBLAS and jemalloc (docs/benchmarks.md). Not needed to build, test or run bcnav.
@@ -23,9 +24,16 @@ packages=(
   libeigen3-dev libsimbody-dev libopencv-dev libyaml-cpp-dev libcli11-dev
   # DDS: Fast DDS 2.9, Fast CDR, the IDL compiler and the fastdds CLI
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # MCAP recordings (bcnav_mcap): zstd and lz4 chunks, zlib's CRC32
+  liblz4-dev libzstd-dev zlib1g-dev
+  # tests and benchmarks; clang + its runtime build the libFuzzer target (tests/fuzz)
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
 )
+# Node for the JavaScript MCAP check (tests/js). Only from apt when there is no node at all:
+# Debian's npm over another Node installation (e.g. NodeSource's) conflicts with it.
+if ! command -v node >/dev/null; then
+  packages+=(nodejs npm)
+fi
 if [ "$peers" -eq 1 ]; then
   packages+=(
     # benchmark peers (BCNAV_PEERS=ON): the CNN in libtorch and OpenCV dnn; OpenBLAS and
@@ -40,14 +48,28 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
 
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null || { echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
-  sudo="sudo"
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+    sudo="sudo"
+  fi
+  echo "setup: installing ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+  echo "setup: done"
 fi
-echo "setup: installing ${missing[*]}"
-$sudo apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
-echo "setup: done"
+
+# The JavaScript check's packages, exactly as locked (as the invoking user, not root).
+js_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/js"
+if [ -f "$js_dir/package-lock.json" ] &&
+   { [ ! -d "$js_dir/node_modules" ] || [ "$js_dir/package-lock.json" -nt "$js_dir/node_modules" ]; }; then
+  if ! command -v npm >/dev/null; then
+    echo "setup: npm not found: the JavaScript MCAP check (tests/js) stays skipped" >&2
+  else
+    echo "setup: npm ci in tests/js"
+    (cd "$js_dir" && npm ci --no-audit --no-fund --loglevel=error)
+    touch "$js_dir/node_modules"  # newer than the lock file now, so the next run skips this
+  fi
+fi

@@ -2,7 +2,6 @@
 // command line, makes the networks, the learner, a board (DDS or loopback), the event log and
 // the controller, runs the loop, and reports. Everything that allocates happens here, before
 // the loop starts or after it ends.
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -13,28 +12,17 @@
 #include "control/controller.hpp"
 #include "control/realtime.hpp"
 #include "hal/common/monotonic.hpp"
+#include "hal/common/stop_signal.hpp"
 #include "hal/dds/dds_board.hpp"
 #include "hal/loopback/loopback_board.hpp"
+#include "hal/replay/mcap_source.hpp"
+#include "hal/replay/replay_board.hpp"
 #include "simulation/simulation.hpp"
 
 namespace {
 
 using namespace bcnav;
 using namespace bcnav::fw;
-
-std::atomic<bool> g_signalled{false};
-
-extern "C" void on_signal(int) {
-  g_signalled.store(true);
-}
-
-void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 // A weights file must hold exactly the network the command line asks for.
 std::optional<std::string> load_weights(nn::Model& model, const std::string& path,
@@ -72,7 +60,8 @@ std::unique_ptr<control::Learner> make_learner(const app::Options& o, bool threa
 }
 
 void write_stats(const std::string& path, const app::Options& o, const control::Controller& c,
-                 const control::LearnerStats& ls, double control_s, double wall_s) {
+                 const control::LearnerStats& ls, double control_s, double wall_s,
+                 const std::string& replay_json) {
   std::ofstream out(path);
   const control::ControllerSummary& s = c.summary();
   const control::StageStats& st = c.loop_stats();
@@ -102,8 +91,9 @@ void write_stats(const std::string& path, const app::Options& o, const control::
       << "  \"overruns\": " << st.overruns() << ",\n"
       << "  \"skipped_cycles\": " << st.skipped_cycles() << ",\n"
       << "  \"clock_restarts\": " << s.clock_restarts << ",\n"
-      << "  \"drive_digest\": \"" << std::hex << s.drive_digest << std::dec << "\",\n"
-      << "  \"stages\": {";
+      << "  \"drive_digest\": \"" << std::hex << s.drive_digest << std::dec << "\",\n";
+  if (!replay_json.empty()) out << "  \"replay\": " << replay_json << ",\n";
+  out << "  \"stages\": {";
   for (std::size_t i = 0; i < st.stage_count(); ++i) {
     const auto& t = st.stage(i);
     out << (i ? ", " : "") << "\"" << st.stage_name(i) << "\": {\"mean_us\": " << t.us.mean()
@@ -127,6 +117,7 @@ int run(const app::Options& o) {
 
   std::unique_ptr<hal::dds::DdsBoard> dds;
   std::unique_ptr<hal::loopback::LoopbackBoard> loopback;
+  std::unique_ptr<hal::replay::ReplayBoard> replay;
   std::optional<hal::Board> board;
   const auto patience = std::chrono::milliseconds(static_cast<long>(o.lockstep_patience_s * 1000));
   if (o.board == app::BoardKind::kDds) {
@@ -136,6 +127,11 @@ int run(const app::Options& o) {
     bo.lockstep_patience = patience;
     dds = std::make_unique<hal::dds::DdsBoard>(bo);
     board.emplace(dds->board());
+  } else if (o.board == app::BoardKind::kReplay) {
+    replay = std::make_unique<hal::replay::ReplayBoard>(
+        std::make_unique<bcnav::replay::McapSource>(o.recording),
+        hal::replay::ReplayBoardOptions{.patience = patience});
+    board.emplace(replay->board());
   } else {
     sim::SimConfig sc;
     sc.world = o.world;  // empty: the default world
@@ -151,6 +147,7 @@ int run(const app::Options& o) {
   auto stop_board = [&] {
     if (dds) dds->stop();
     if (loopback) loopback->stop();
+    if (replay) replay->stop();
   };
 
   app::TeeTelemetry tee(board->telemetry);
@@ -161,11 +158,13 @@ int run(const app::Options& o) {
   std::printf(
       "[bcnav-controller] %s board, %s clock, cells %s, %s net, mode %s, CNN policy %s, %s "
       "inference, %s learner, domain %d\n",
-      o.board == app::BoardKind::kDds ? "dds" : "loopback", lockstep ? "lockstep" : "realtime",
-      cells::to_string(o.controller.labels.kind), nn::to_string(o.net),
-      control::to_string(o.controller.mode), control::to_string(o.controller.cnn_policy),
-      control::to_string(o.controller.inference), threaded_learner ? "threaded" : "inline",
-      o.domain);
+      o.board == app::BoardKind::kDds        ? "dds"
+      : o.board == app::BoardKind::kLoopback ? "loopback"
+                                             : "replay",
+      lockstep ? "lockstep" : "realtime", cells::to_string(o.controller.labels.kind),
+      nn::to_string(o.net), control::to_string(o.controller.mode),
+      control::to_string(o.controller.cnn_policy), control::to_string(o.controller.inference),
+      threaded_learner ? "threaded" : "inline", o.domain);
   if (o.controller.mode != control::Mode::kTrainLaser &&
       !cells::is_boundary(o.controller.labels.kind)) {
     std::printf("[bcnav-controller] %s cells say nothing about walls: the laser drives\n",
@@ -176,12 +175,29 @@ int run(const app::Options& o) {
   }
   std::fflush(stdout);
 
+  if (replay) {
+    // The controller takes its period from the clock: wait for the recording's first tick.
+    hal::Wake w = hal::Wake::kTimedOut;
+    while (!hal::stop_requested() && (w = wired.clock.sleep_until(0)) == hal::Wake::kTimedOut) {
+    }
+    if (w != hal::Wake::kReached) {
+      const hal::replay::ReplayBoardResult r = replay->result();
+      std::fprintf(stderr, "[bcnav-controller] replay of %s: %s\n", o.recording.c_str(),
+                   r.error ? r.error->c_str() : "stopped before the first tick");
+      for (const auto& d : r.damage) {
+        std::fprintf(stderr, "[bcnav-controller] recording %s damaged at offset %llu: %s\n",
+                     o.recording.c_str(), static_cast<unsigned long long>(d.offset),
+                     d.what.c_str());
+      }
+      return 2;
+    }
+  }
   if (lockstep && o.board == app::BoardKind::kDds) {
     std::printf("[bcnav-controller] waiting for the simulation's clock on domain %d...\n",
                 o.domain);
     std::fflush(stdout);
     int waited = 0;
-    while (!g_signalled.load() && wired.clock.sleep_until(0) == hal::Wake::kTimedOut) {
+    while (!hal::stop_requested() && wired.clock.sleep_until(0) == hal::Wake::kTimedOut) {
       if (++waited % 10 == 0) {
         std::printf(
             "[bcnav-controller] still no simulation clock after %d s (is bcnav-sim "
@@ -190,7 +206,7 @@ int run(const app::Options& o) {
         std::fflush(stdout);
       }
     }
-    if (g_signalled.load()) {
+    if (hal::stop_requested()) {
       std::printf("[bcnav-controller] signal before the simulation started: nothing to do\n");
       return 0;
     }
@@ -204,7 +220,7 @@ int run(const app::Options& o) {
   control::Controller controller(wired, *learner, log, o.controller, untrained.get());
   std::atomic<bool> stop{false};
   app::Console console(
-      tee, o.print_every_s, g_signalled,
+      tee, o.print_every_s, hal::stop_flag(),
       [&] {
         std::printf("[bcnav-controller] signal: stopping\n");
         std::fflush(stdout);
@@ -266,6 +282,27 @@ int run(const app::Options& o) {
   }
 
   int code = 0;
+  std::string replay_json;
+  if (replay) {
+    const hal::replay::ReplayBoardResult r = replay->result();
+    for (const auto& d : r.damage) {
+      std::printf("[bcnav-controller] recording %s damaged at offset %llu: %s\n",
+                  o.recording.c_str(), static_cast<unsigned long long>(d.offset), d.what.c_str());
+    }
+    std::printf("%s\n", r.report.line().c_str());
+    replay_json = r.report.json();
+    replay_json.insert(replay_json.size() - 1,
+                       ", \"finished\": " + std::string(r.finished ? "true" : "false") +
+                           ", \"damage\": " + std::to_string(r.damage.size()) +
+                           ", \"repeated_ticks\": " + std::to_string(r.repeated_ticks) +
+                           ", \"incomplete_ticks\": " + std::to_string(r.incomplete_ticks));
+    if (r.error) {
+      std::fprintf(stderr, "[bcnav-controller] replay stopped: %s\n", r.error->c_str());
+      code = 2;
+    } else if (r.report.diverged()) {
+      code = 3;  // scripts tell "replayed, differs" from "could not replay" (2)
+    }
+  }
   if (!o.save_weights.empty()) {
     if (auto err = learner->master().save(o.save_weights)) {
       std::fprintf(stderr, "[bcnav-controller] cannot save weights: %s\n", err->message.c_str());
@@ -275,7 +312,8 @@ int run(const app::Options& o) {
     }
   }
   if (!o.stats_path.empty())
-    write_stats(o.stats_path, o, controller, ls, static_cast<double>(ran_ns) * 1e-9, wall_s);
+    write_stats(o.stats_path, o, controller, ls, static_cast<double>(ran_ns) * 1e-9, wall_s,
+                replay_json);
   return code;
 }
 
@@ -285,7 +323,7 @@ int main(int argc, char** argv) {
   app::Options options;
   int exit_code = 0;
   if (!app::parse_options(argc, argv, options, exit_code)) return exit_code;
-  install_signal_handlers();
+  hal::install_stop_signals();
   try {
     return run(options);
   } catch (const std::exception& e) {

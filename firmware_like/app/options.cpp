@@ -15,8 +15,10 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
               infer = "float", policy = "paper", net = "paper", sampling = "ray";
   control::ControllerConfig& c = o.controller;
 
-  app.add_option("--hal", board, "board: dds (bcnav-sim or a robot) | loopback (in-process sim)")
-      ->check(CLI::IsMember({"dds", "loopback"}))
+  app.add_option("--hal", board,
+                 "board: dds (bcnav-sim or a robot) | loopback (in-process sim) | replay (a "
+                 "recorded lockstep run, --recording)")
+      ->check(CLI::IsMember({"dds", "loopback", "replay"}))
       ->capture_default_str();
   app.add_option("--clock", clock, "lockstep (the simulation's clock) | realtime (CLOCK_MONOTONIC)")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
@@ -114,6 +116,9 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
   app.add_option("--spawn", o.spawn, "loopback: spawn pose index")->capture_default_str();
   app.add_option("--sim-seed", o.sim_seed, "loopback: seed of the simulated sensors' noise")
       ->capture_default_str();
+  app.add_option("--recording", o.recording,
+                 "replay: the MCAP recording of a lockstep run; the commands are compared with "
+                 "the recorded ones (exit code 3 on a divergence)");
 
   try {
     app.parse(argc, argv);
@@ -121,8 +126,17 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
     exit_code = app.exit(e);
     return false;
   }
-  o.board = board == "dds" ? BoardKind::kDds : BoardKind::kLoopback;
-  o.lockstep = clock == "lockstep" || o.board == BoardKind::kLoopback;
+  o.board = board == "dds"        ? BoardKind::kDds
+            : board == "loopback" ? BoardKind::kLoopback
+                                  : BoardKind::kReplay;
+  if ((o.board == BoardKind::kReplay) != !o.recording.empty()) {
+    exit_code = app.exit(CLI::ValidationError(
+        "--recording", o.board == BoardKind::kReplay ? "--hal replay needs --recording FILE"
+                                                     : "--recording needs --hal replay"));
+    return false;
+  }
+  // A recording is replayed tick by tick: always lockstep, as fast as the controller runs.
+  o.lockstep = clock == "lockstep" || o.board != BoardKind::kDds;
   c.labels.kind = *cells::parse_cell_kind(cells);
   c.labels.sampling = *cells::parse_range_sampling(sampling);
   c.mode = *control::parse_mode(mode);

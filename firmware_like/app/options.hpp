@@ -9,7 +9,7 @@
 
 namespace bcnav::fw::app {
 
-enum class BoardKind : std::uint8_t { kDds, kLoopback };
+enum class BoardKind : std::uint8_t { kDds, kLoopback, kReplay };
 
 struct Options {
   BoardKind board = BoardKind::kDds;
@@ -38,6 +38,9 @@ struct Options {
   std::string world;
   int spawn = 0;
   std::uint32_t sim_seed = 1;
+
+  // Replay only: the recorded lockstep run (MCAP) whose ticks drive the controller.
+  std::string recording;
 };
 
 // Parses argv; on --help or an error prints and returns the exit code in `exit_code` (and

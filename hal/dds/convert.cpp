@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
+#include <string_view>
 
 namespace bcnav::hal::dds {
 
@@ -96,16 +98,21 @@ void to_wire(const StatusData& in, msg::ControllerStatus& out) {
   out.jitter_mean_us(in.jitter_mean_us);
   out.jitter_max_us(in.jitter_max_us);
   const std::size_t n = std::min<std::size_t>(in.stage_count, kMaxStages);
-  auto& stages = out.stages();
-  stages.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  out.stage_count(static_cast<std::uint8_t>(n));
+  std::string names;
+  for (std::size_t i = 0; i < kMaxStages; ++i) {
     const StageSummary& s = in.stages[i];
-    copy_cstr(s.name, stages[i].name());
-    stages[i].count(s.count);
-    stages[i].mean_us(s.mean_us);
-    stages[i].stddev_us(s.stddev_us);
-    stages[i].max_us(s.max_us);
+    const bool used = i < n;
+    if (used) {
+      if (!names.empty()) names += ',';
+      names += std::string_view(s.name.data(), ::strnlen(s.name.data(), s.name.size()));
+    }
+    out.stage_calls()[i] = used ? s.count : 0;
+    out.stage_mean_us()[i] = used ? s.mean_us : 0.0;
+    out.stage_stddev_us()[i] = used ? s.stddev_us : 0.0;
+    out.stage_max_us()[i] = used ? s.max_us : 0.0;
   }
+  out.stage_names(names.substr(0, 128));
   out.train_loss(in.train_loss);
   out.train_steps(in.train_steps);
   out.interventions(in.interventions);

@@ -1,6 +1,7 @@
-// Conversions between the wire messages (bcnav_msgs) and the HAL's plain structs. Internal to
-// bcnav_hal_dds: the only place that knows both. Every function writes into an existing
-// object, so a receive path converts straight into a Latest<> slot without a temporary.
+// Conversions between the wire messages (bcnav_msgs) and the HAL's plain structs: library
+// bcnav_hal_convert, shared by the boards that receive wire samples (dds/ live, replay/ from a
+// recording); the only place that knows both. Every function writes into an existing object,
+// so a receive path converts straight into a Latest<> slot without a temporary.
 #pragma once
 
 #include <array>

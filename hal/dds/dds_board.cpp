@@ -174,7 +174,15 @@ struct DdsBoard::Impl {
     }
     const TickInfo info{t.header().stamp_ns(), t.tick(), t.period_ns(), t.session(), t.published()};
     std::lock_guard lock(gate_mutex);
-    if (auto r = gate.on_tick(info)) lockstep_clock.reached(r->stamp_ns, r->tick, r->period_ns);
+    if (auto r = gate.on_tick(info)) {
+      lockstep_clock.reached(r->stamp_ns, r->tick, r->period_ns);
+    } else if (gate.reached_tick() == t.tick()) {
+      // The simulation resends a tick only when no answer reached it: a command written before
+      // its drive reader had matched our writer is lost for good (volatile). The controller
+      // answers each tick once, so the sender repeats that answer.
+      resend_tick.store(t.tick(), std::memory_order_relaxed);
+      wake.notify();
+    }
   }
 
   void send_loop();
@@ -213,6 +221,12 @@ struct DdsBoard::Impl {
   MatchLink link;
 
   std::atomic<std::uint64_t> drive_sent{0};
+  std::atomic<std::uint64_t> drive_resent{0};
+  static constexpr std::uint64_t kNoResend = ~std::uint64_t{0};
+  std::atomic<std::uint64_t> resend_tick{kNoResend};  // a listener asks the sender to repeat
+  // Sender thread only: the newest command sent, and the tick it answers.
+  DriveCommand last_drive;
+  std::optional<std::uint64_t> last_answers;
   std::atomic<std::uint64_t> activations_sent{0};
   std::atomic<std::uint64_t> status_sent{0};
   std::atomic<std::uint64_t> failed_writes{0};
@@ -265,6 +279,13 @@ void DdsBoard::Impl::send_pending() {
     }
     count(wire->drive.publish([&](msg::DriveCommand& m) { to_wire(c, answers, session, m); }),
           drive_sent);
+    last_drive = c;
+    last_answers = answers;
+  }
+  const std::uint64_t again = resend_tick.exchange(kNoResend, std::memory_order_relaxed);
+  if (again != kNoResend && last_answers == again) {
+    count(wire->drive.publish([&](msg::DriveCommand& m) { to_wire(last_drive, again, session, m); }),
+          drive_resent);
   }
   if (activations_out.acquire()) {
     const ActivationsData& a = activations_out.front();
@@ -342,6 +363,7 @@ DdsBoardStats DdsBoard::stats() const {
   s.ticks_ignored = b.ticks_ignored.load(std::memory_order_relaxed);
   s.sim_session = b.sim_session.load(std::memory_order_relaxed);
   s.drive_sent = b.drive_sent.load(std::memory_order_relaxed);
+  s.drive_resent = b.drive_resent.load(std::memory_order_relaxed);
   s.activations_sent = b.activations_sent.load(std::memory_order_relaxed);
   s.status_sent = b.status_sent.load(std::memory_order_relaxed);
   s.failed_writes = b.failed_writes.load(std::memory_order_relaxed);

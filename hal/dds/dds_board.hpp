@@ -56,6 +56,7 @@ struct DdsBoardStats {
   std::uint32_t sim_session = 0;       // the newest SimTick session
 
   std::uint64_t drive_sent = 0;
+  std::uint64_t drive_resent = 0;  // answers sent again for a repeated, already answered tick
   std::uint64_t activations_sent = 0;
   std::uint64_t status_sent = 0;
   std::uint64_t failed_writes = 0;

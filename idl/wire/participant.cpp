@@ -64,8 +64,14 @@ dds::Topic& Participant::topic(const TopicSpec& spec, dds::TypeSupport type) {
     return *existing;
   }
   // Type information travels in discovery so TypeLookup clients can ask for the TypeObject.
+  // The TypeObject itself does not: a Fast DDS 2.9 participant that receives a complete
+  // TypeObject in discovery builds a DynamicType from it inside discovery, and for a type with
+  // a sequence of structs (ControllerStatus) that crashes the receiver (TypeObjectFactory::
+  // get_sequence_identifier, seen with bcnav-topic; tests/integration/topic_tool_test.cpp
+  // runs the tools against a controller for this reason). TypeLookup replies do not take
+  // that path.
   type->auto_fill_type_information(true);
-  type->auto_fill_type_object(true);
+  type->auto_fill_type_object(false);
   if (type.register_type(participant_, std::string(spec.type_name)) !=
           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
       participant_->find_type(std::string(spec.type_name)).empty()) {

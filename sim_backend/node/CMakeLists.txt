@@ -10,5 +10,5 @@ target_link_libraries(bcnav_sim_node PUBLIC bcnav_sim bcnav_sim_commands PRIVATE
 bcnav_project_target(bcnav_sim_node)
 
 add_executable(bcnav-sim main.cpp)
-target_link_libraries(bcnav-sim PRIVATE bcnav_sim_node CLI11::CLI11)
+target_link_libraries(bcnav-sim PRIVATE bcnav_sim_node bcnav_hal CLI11::CLI11)
 bcnav_project_target(bcnav-sim)

@@ -1,30 +1,16 @@
 // bcnav-sim: the simulated robot as a DDS node.
 //   bcnav-sim --world NAME|FILE --clock lockstep|realtime --domain N --seed S
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <string>
 
+#include "hal/common/stop_signal.hpp"
 #include "node/sim_node.hpp"
 #include "world/world_loader.hpp"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_signal(int) {
-  g_stop.store(true);
-}
-
-void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 void write_stats_json(const std::string& path, const bcnav::sim::NodeStats& s,
                       const bcnav::sim::Simulation& sim, const bcnav::sim::NodeConfig& nc) {
@@ -112,6 +98,10 @@ int main(int argc, char** argv) {
   app.add_option("--peer-wait", nc.peer_wait_s,
                  "lockstep: wall seconds to wait for a controller's endpoints before tick 0")
       ->capture_default_str();
+  app.add_option("--min-readers", nc.min_readers,
+                 "lockstep: matched readers every sensor topic needs before tick 0 (2 with a "
+                 "recorder beside the controller, so the recording starts at tick 0)")
+      ->capture_default_str();
   app.add_option("--stats", stats_path, "write run statistics as JSON to this file at exit");
   app.add_flag("--quiet", quiet, "no status lines");
   CLI11_PARSE(app, argc, argv);
@@ -127,7 +117,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  install_signal_handlers();
+  bcnav::hal::install_stop_signals();
   try {
     Simulation sim(sc);
     SimNode node(sim, nc);
@@ -137,7 +127,7 @@ int main(int argc, char** argv) {
         sim.world().name.c_str(), sim.world().source_path.c_str(), clock.c_str(), nc.domain,
         sc.rate_hz, sc.camera.width, sc.camera.height, camera_rate, sc.laser.rays);
     std::fflush(stdout);
-    const NodeStats stats = node.run(g_stop);
+    const NodeStats stats = node.run(bcnav::hal::stop_flag());
     std::printf(
         "[bcnav-sim] stopped after %llu ticks, %.2f s simulated in %.2f s wall (x%.1f); "
         "%llu resends, %llu overruns, %llu failed writes\n",

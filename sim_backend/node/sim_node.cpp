@@ -279,9 +279,10 @@ void SimNode::run_lockstep(const std::atomic<bool>& stop) {
   // Give discovery a moment so tick 0 is not published into the void; resends cover the rest.
   const std::int64_t wait_until =
       monotonic_ns() + static_cast<std::int64_t>(config_.peer_wait_s * 1e9);
+  const int readers = std::max(1, config_.min_readers);
   while (!stop && monotonic_ns() < wait_until &&
-         (dds_->drive.current() == 0 || dds_->clock.current() == 0 || dds_->scan.current() == 0 ||
-          dds_->pose.current() == 0)) {
+         (dds_->drive.current() == 0 || dds_->clock.current() < readers ||
+          dds_->scan.current() < readers || dds_->pose.current() < readers)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 

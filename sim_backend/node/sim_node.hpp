@@ -30,6 +30,8 @@ struct NodeConfig {
   double resend_after_s = 1.0;     // lockstep: republish an unanswered tick after this long
   double command_timeout_s = 0.5;  // realtime: stop the robot without a fresher command
   double peer_wait_s = 2.0;        // lockstep: wait this long for readers before tick 0
+  int min_readers = 1;             // lockstep: readers each sensor topic needs before tick 0
+                                   // (2 = the controller and a recorder: nothing is missed)
 };
 
 struct NodeStats {

@@ -15,3 +15,24 @@ bcnav_gtest(test_controller_dds LABEL integration TIMEOUT 600
   SOURCES controller_dds_test.cpp
   LIBS Threads::Threads)
 add_dependencies(test_controller_dds bcnav-sim bcnav-controller)
+
+# A lockstep run recorded by bcnav-record, replayed: through the controller's replay board, and
+# by bcnav-replay to an unchanged lockstep controller.
+bcnav_gtest(test_replay LABEL integration TIMEOUT 600
+  SOURCES replay_test.cpp
+  LIBS bcnav_wire bcnav_mcap bcnav_replay_core)
+add_dependencies(test_replay bcnav-sim bcnav-controller bcnav-replay bcnav-record)
+
+# bcnav-topic as a process against bcnav-sim and against topics the test publishes itself.
+bcnav_gtest(test_topic_tool LABEL integration TIMEOUT 300
+  SOURCES topic_tool_test.cpp
+  LIBS fastrtps fastcdr)
+add_dependencies(test_topic_tool bcnav-sim bcnav-topic bcnav-controller)
+
+# bcnav-record against bcnav-sim: complete lockstep recording checked against the simulation's
+# counts and decoded by Node.js (tests/js); SIGKILL recovery; topic selection; empty domain.
+bcnav_gtest(test_record LABEL integration TIMEOUT 300
+  SOURCES record_test.cpp
+  LIBS bcnav_wire bcnav_mcap)
+target_compile_definitions(test_record PRIVATE BCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_record bcnav-sim bcnav-record bcnav-drive-script)

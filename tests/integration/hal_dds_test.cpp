@@ -223,10 +223,16 @@ TEST(DdsBoardFake, LockstepReleasesATickOnlyWithAllItsSamples) {
   EXPECT_EQ(cmd->answers_tick(), 1u);
   EXPECT_EQ(cmd->flags(), msg::DRIVE_FLAG_STOP);
 
-  // The simulation's resend of tick 1: counted, the clock stays.
+  // The simulation's resend of tick 1 (as if our answer never reached it): counted, the clock
+  // stays, and the answer is sent again, unchanged.
   sim->send_tick(1, msg::PUBLISHED_SCAN | msg::PUBLISHED_POSE | msg::PUBLISHED_CONTACT);
   ASSERT_TRUE(eventually([&] { return dds.stats().ticks_repeated == 1; }));
   EXPECT_EQ(b.clock.now_ns(), kPeriod);
+  cmd = sim->next_command();
+  ASSERT_TRUE(cmd.has_value()) << "the answer to the repeated tick was not sent again";
+  EXPECT_EQ(cmd->answers_tick(), 1u);
+  EXPECT_EQ(cmd->flags(), msg::DRIVE_FLAG_STOP);
+  EXPECT_TRUE(eventually([&] { return dds.stats().drive_resent == 1; }));
 
   // Tick 2 lists a camera frame that was lost: a newer frame is already in. Released, counted.
   sim->send_camera(3 * kPeriod);

@@ -5,6 +5,6 @@ target_link_libraries(bcnav_lockstep_peer PUBLIC bcnav_msgs PRIVATE bcnav_wire)
 bcnav_project_target(bcnav_lockstep_peer)
 
 add_executable(bcnav-drive-script main.cpp)
-target_link_libraries(bcnav-drive-script PRIVATE bcnav_lockstep_peer CLI11::CLI11
+target_link_libraries(bcnav-drive-script PRIVATE bcnav_lockstep_peer bcnav_hal CLI11::CLI11
                       opencv_core opencv_imgproc opencv_imgcodecs)
 bcnav_project_target(bcnav-drive-script)

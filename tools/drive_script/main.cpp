@@ -3,7 +3,6 @@
 // demo, and a quick way to check that a simulation is alive and answering.
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,14 +10,10 @@
 #include <vector>
 
 #include "bcnav_msgs/CameraFrame.h"
+#include "hal/common/stop_signal.hpp"
 #include "tools/drive_script/lockstep_peer.hpp"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) {
-  g_stop.store(true);
-}
 
 struct Segment {
   double seconds;
@@ -70,10 +65,7 @@ int main(int argc, char** argv) {
   app.add_option("--camera-png", camera_png, "write the last camera frame received to this PNG");
   CLI11_PARSE(app, argc, argv);
 
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  bcnav::hal::install_stop_signals();
 
   bcnav::tools::LockstepPeer peer({.domain = domain});
   bcnav::tools::TickSamples s;
@@ -82,7 +74,7 @@ int main(int argc, char** argv) {
   double next_print = 0.0;
   std::printf("[drive-script] waiting for bcnav-sim on domain %d\n", domain);
   std::fflush(stdout);
-  while (!g_stop) {
+  while (!bcnav::hal::stop_requested()) {
     if (!peer.next(s, std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)))) {
       std::fprintf(stderr, "[drive-script] no tick from bcnav-sim within %.1f s on domain %d\n",
                    timeout_s, domain);

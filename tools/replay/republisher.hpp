@@ -1,0 +1,33 @@
+// The DDS side of bcnav-replay: one project writer (wire::Writer, kTopics QoS, so the camera
+// still goes through data-sharing) per topic, fed with recorded CDR decoded into the generated
+// type. Writers stamp header.seq themselves, as every bcnav publisher does.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "hal/replay/message_source.hpp"
+#include "wire/participant.hpp"
+
+namespace bcnav::tools::replay {
+
+class TopicRepublisher {
+ public:
+  virtual ~TopicRepublisher() = default;
+  // Decodes `m` (throws bcnav::replay::ReplayError naming source, topic and index) and
+  // publishes it; false when the middleware refused the sample.
+  virtual bool publish(const std::string& source, const bcnav::replay::RecordedMessage& m) = 0;
+  virtual const wire::MatchCounter& matches() const = 0;
+};
+
+// Makes the writer for `topic`; nullptr for a name outside the topic table.
+std::unique_ptr<TopicRepublisher> make_republisher(wire::Participant& participant,
+                                                   wire::TopicId topic);
+
+// "scan", "bcnav/scan" -> TopicId; nullopt for anything else.
+std::optional<wire::TopicId> parse_topic(std::string_view name);
+
+}  // namespace bcnav::tools::replay

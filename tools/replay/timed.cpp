@@ -1,0 +1,84 @@
+// bcnav-replay dds FILE: the recorded topics republished with their recorded timing - for a
+// controller in real time, or tools that watch the topics. Messages are streamed from the file,
+// decoded and published when their (scaled) log-time offset is due.
+#include <time.h>
+
+#include <cstdio>
+#include <map>
+#include <thread>
+
+#include "commands.hpp"
+#include "hal/replay/mcap_source.hpp"
+#include "republisher.hpp"
+
+namespace bcnav::tools::replay {
+
+namespace {
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Sleeps until `t` in slices, so a signal stops a long gap in the recording promptly.
+bool sleep_until(std::int64_t t, const std::atomic<bool>& stop) {
+  while (!stop.load()) {
+    const std::int64_t left = t - monotonic_ns();
+    if (left <= 0) return true;
+    std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(left, 50'000'000)));
+  }
+  return false;
+}
+
+}  // namespace
+
+int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
+  try {
+    wire::Participant participant({.domain = o.domain, .name = "bcnav-replay"});
+    std::map<std::string, std::unique_ptr<TopicRepublisher>> writers;
+    for (wire::TopicId id : o.topics) {
+      writers.emplace(std::string(wire::spec(id).name), make_republisher(participant, id));
+    }
+    // Discovery: give readers a moment so the first samples are not published into the void.
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    std::uint64_t published = 0, failed = 0;
+    int pass = 0;
+    do {
+      bcnav::replay::McapSource source(o.path);
+      std::optional<std::uint64_t> first_log;
+      std::int64_t wall0 = 0;
+      source.read([&](const bcnav::replay::RecordedMessage& m) {
+        if (stop.load()) return false;
+        if (!first_log) {
+          first_log = m.log_time_ns;
+          wall0 = monotonic_ns();
+        }
+        const double at_s = static_cast<double>(m.log_time_ns - *first_log) * 1e-9;
+        if (at_s < o.start_s) return true;
+        if (o.end_s > 0.0 && at_s > o.end_s) return false;
+        const auto w = writers.find(std::string(m.topic));
+        if (w == writers.end()) return true;
+        const auto due = wall0 + static_cast<std::int64_t>((at_s - o.start_s) / o.rate * 1e9);
+        if (!sleep_until(due, stop)) return false;
+        (w->second->publish(source.name(), m) ? published : failed)++;
+        return true;
+      });
+      for (const auto& d : source.damage()) {
+        std::fprintf(stderr, "bcnav-replay: %s damaged at offset %llu: %s\n", o.path.c_str(),
+                     static_cast<unsigned long long>(d.offset), d.what.c_str());
+      }
+      ++pass;
+      std::printf("[bcnav-replay] pass %d: %llu samples published, %llu refused\n", pass,
+                  static_cast<unsigned long long>(published),
+                  static_cast<unsigned long long>(failed));
+      std::fflush(stdout);
+    } while (o.loop && !stop.load());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bcnav-replay: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace bcnav::tools::replay
