@@ -18,7 +18,8 @@ add_dependencies(test_controller_dds bcnav-sim bcnav-controller)
 
 # A lockstep run recorded by bcnav-record, replayed: through the controller's replay board, and
 # by bcnav-replay to an unchanged lockstep controller.
-bcnav_gtest(test_replay LABEL integration TIMEOUT 600
+# One process: the recording is made once, in SetUpTestSuite, for all its cases.
+bcnav_gtest(test_replay LABEL integration TIMEOUT 600 ONE_PROCESS
   SOURCES replay_test.cpp
   LIBS bcnav_wire bcnav_mcap bcnav_replay_core)
 add_dependencies(test_replay bcnav-sim bcnav-controller bcnav-replay bcnav-record)

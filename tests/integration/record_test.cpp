@@ -32,22 +32,9 @@ namespace {
 using namespace std::chrono_literals;
 using test::ChildProcess;
 using test::json_int;
+using test::log_shows;
 using test::read_file;
 using test::temp_path;
-
-// Polls `log` until it contains every one of `needles`.
-bool log_shows(const std::string& log, const std::vector<std::string>& needles,
-               std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  for (;;) {
-    const std::string text = read_file(log);
-    bool all = true;
-    for (const auto& n : needles) all = all && text.find(n) != std::string::npos;
-    if (all) return true;
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(50ms);
-  }
-}
 
 // The Node.js check (tests/js), or the reason it cannot run here.
 std::string js_check_unavailable() {

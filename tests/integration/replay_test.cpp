@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <mutex>
 #include <fstream>
 #include <regex>
 #include <string>
@@ -15,9 +16,11 @@
 #include <vector>
 
 #include "bcnav_msgs/DriveCommandPubSubTypes.h"
+#include "bcnav_msgs/LaserScanPubSubTypes.h"
 #include "hal/replay/mcap_source.hpp"
 #include "hal/replay/tick_assembler.hpp"
 #include "support/child_process.hpp"
+#include "wire/participant.hpp"
 
 namespace bcnav {
 namespace {
@@ -25,6 +28,7 @@ namespace {
 using namespace std::chrono_literals;
 using test::ChildProcess;
 using test::json_int;
+using test::log_shows;
 using test::read_file;
 using test::temp_path;
 
@@ -63,19 +67,6 @@ RecordingCheck check_recording(const std::string& path) {
 // docs/tools.md gives for a complete recording: the recorder, then the controller (it waits for
 // the simulation), and once the recorder has subscribed to the controller's topics, the
 // simulation, which holds tick 0 until every sensor topic has both readers (--min-readers 2).
-bool log_shows(const std::string& log, const std::vector<std::string>& needles,
-               std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  for (;;) {
-    const std::string text = read_file(log);
-    bool all = true;
-    for (const auto& n : needles) all = all && text.find(n) != std::string::npos;
-    if (all) return true;
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(50ms);
-  }
-}
-
 class ReplayTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -222,6 +213,39 @@ TEST_F(ReplayTest, AnotherSeedDivergesWithTickAndField) {
   EXPECT_NE(read_file(stats).find("\"first_divergence\": {\"tick\": " + m[1].str()),
             std::string::npos)
       << read_file(stats);
+}
+
+// With its recorded timing (at 4x): every recorded scan arrives, in order, from tick 0 to the
+// last.
+TEST_F(ReplayTest, TimedReplayRepublishesEverySensorSample) {
+  const int domain = test::test_domain(61);
+  std::vector<std::pair<std::int64_t, std::uint32_t>> scans;  // stamp, count
+  std::mutex mutex;
+  wire::Participant participant({.domain = domain, .name = "replay-test-reader"});
+  wire::Reader<msg::LaserScanPubSubType> reader(
+      participant, wire::TopicId::kScan, [&](const msg::LaserScan& s, const wire::dds::SampleInfo&) {
+        std::lock_guard lock(mutex);
+        scans.emplace_back(s.header().stamp_ns(), s.count());
+      });
+  const auto start = std::chrono::steady_clock::now();
+  const ToolRun r = run_tool("bcnav-replay",
+                             {"dds", path_, "--domain", std::to_string(domain), "--rate", "4",
+                              "--topics", "scan", "--min-readers", "1"},
+                             "timed");
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(r.rc, 0) << r.out;
+  std::this_thread::sleep_for(200ms);
+  std::lock_guard lock(mutex);
+  // The recording holds 200 ticks (RecordingHoldsTheRun), one scan each, plus resends.
+  ASSERT_GE(scans.size(), 200u) << r.out;
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    EXPECT_GE(scans[i].first, scans[i - 1].first) << "out of order at " << i;
+  }
+  EXPECT_EQ(scans.front().first, 0);
+  EXPECT_EQ(scans.back().first, 199 * 50'000'000LL);
+  EXPECT_GT(scans.front().second, 0u);
+  EXPECT_NE(r.out.find("samples published, 0 refused"), std::string::npos) << r.out;
+  std::printf("timed replay at 4x: %zu scans in %.2f s of wall time\n", scans.size(), wall_s);
 }
 
 TEST_F(ReplayTest, ReplayToolDrivesAnUnchangedLockstepController) {

@@ -57,6 +57,21 @@ inline std::string read_file(const std::string& path) {
 }
 
 // A file name in a folder of this test process's own under the system's temporary folder.
+// Polls the file `log` (a child's output) until it contains every one of `needles`; false on
+// timeout.
+inline bool log_shows(const std::string& log, const std::vector<std::string>& needles,
+                      std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const std::string text = read_file(log);
+    bool all = true;
+    for (const auto& n : needles) all = all && text.find(n) != std::string::npos;
+    if (all) return true;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 inline std::string temp_path(const std::string& name) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("bcnav_test_" + std::to_string(getpid()));

@@ -21,6 +21,8 @@ struct TimedOptions {
   double start_s = 0.0;  // from the first message's log time
   double end_s = 0.0;    // 0 = to the end
   std::vector<wire::TopicId> topics;
+  int min_readers = 0;       // wait until every topic has this many matched readers
+  double reader_wait_s = 10.0;  // ... for at most this long, then start anyway (and say so)
 };
 // dds FILE: the recorded topics again, with their recorded timing. Exit 0, or 1 on an error.
 int run_timed(const TimedOptions& o, const std::atomic<bool>& stop);

@@ -44,6 +44,11 @@ int main(int argc, char** argv) {
   dds->add_flag("--lockstep", use_lockstep,
                 "be the simulation for bcnav-controller --clock lockstep: tick by tick, waiting "
                 "for each answer; compares the commands (exit 3 on a divergence)");
+  dds->add_option("--min-readers", timed.min_readers,
+                  "timed: wait (up to --reader-wait s) until every topic has this many readers")
+      ->capture_default_str();
+  dds->add_option("--reader-wait", timed.reader_wait_s, "timed: seconds to wait for --min-readers")
+      ->capture_default_str();
   dds->add_option("--peer-wait", lockstep.peer_wait_s, "lockstep: seconds to wait for a controller")
       ->capture_default_str();
   dds->add_option("--resend-after", lockstep.resend_after_s,

@@ -24,6 +24,13 @@ class Republisher final : public TopicRepublisher {
     return writer_.publish([&](typename PubSubType::type& s) { s = *decoded_; });
   }
   const wire::MatchCounter& matches() const override { return writer_; }
+  bool flush(std::chrono::milliseconds timeout) override {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+    return writer_.raw().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<std::int32_t>(ns / 1'000'000'000),
+               static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
 
  private:
   wire::Writer<PubSubType> writer_;

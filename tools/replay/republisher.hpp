@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,6 +22,9 @@ class TopicRepublisher {
   // publishes it; false when the middleware refused the sample.
   virtual bool publish(const std::string& source, const bcnav::replay::RecordedMessage& m) = 0;
   virtual const wire::MatchCounter& matches() const = 0;
+  // Waits until every matched reliable reader acknowledged what was published, so nothing in
+  // flight is lost when the program exits; false on timeout.
+  virtual bool flush(std::chrono::milliseconds timeout) = 0;
 };
 
 // Makes the writer for `topic`; nullptr for a name outside the topic table.

@@ -40,8 +40,26 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
     for (wire::TopicId id : o.topics) {
       writers.emplace(std::string(wire::spec(id).name), make_republisher(participant, id));
     }
-    // Discovery: give readers a moment so the first samples are not published into the void.
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    // Volatile samples published before a reader matched never reach it: with --min-readers,
+    // wait for the readers; without, give discovery a moment.
+    if (o.min_readers > 0) {
+      const std::int64_t until = monotonic_ns() + static_cast<std::int64_t>(o.reader_wait_s * 1e9);
+      auto ready = [&] {
+        for (const auto& [name, w] : writers) {
+          if (w->matches().current() < o.min_readers) return false;
+        }
+        return true;
+      };
+      while (!ready() && monotonic_ns() < until && !stop.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      if (!ready()) {
+        std::fprintf(stderr, "bcnav-replay: not every topic has %d reader(s) after %.1f s; "
+                     "publishing anyway\n", o.min_readers, o.reader_wait_s);
+      }
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
     std::uint64_t published = 0, failed = 0;
     int pass = 0;
     do {
@@ -74,6 +92,12 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
                   static_cast<unsigned long long>(failed));
       std::fflush(stdout);
     } while (o.loop && !stop.load());
+    for (const auto& [name, w] : writers) {
+      if (!w->flush(std::chrono::seconds(2))) {
+        std::fprintf(stderr, "bcnav-replay: %s: not every reader acknowledged the last samples\n",
+                     name.c_str());
+      }
+    }
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bcnav-replay: %s\n", e.what());
