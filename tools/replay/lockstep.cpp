@@ -3,8 +3,6 @@
 // each recorded tick's sensor samples, then its SimTick; then it waits for the DriveCommand
 // answering that tick (republishing the tick every --resend-after seconds, as bcnav-sim does),
 // compares it with the recorded one and goes on to the next tick.
-#include <time.h>
-
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
@@ -12,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "hal/common/monotonic.hpp"
 #include "hal/replay/drive_compare.hpp"
 #include "hal/replay/mcap_source.hpp"
 #include "hal/replay/tick_assembler.hpp"
@@ -24,11 +23,7 @@ namespace {
 namespace core = bcnav::replay;
 using wire::TopicId;
 
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using hal::monotonic_ns;  // the host clock the boards use
 
 std::int64_t ns(double s) {
   return static_cast<std::int64_t>(s * 1e9);

@@ -1,13 +1,12 @@
 // bcnav-replay dds FILE: the recorded topics republished with their recorded timing - for a
 // controller in real time, or tools that watch the topics. Messages are streamed from the file,
 // decoded and published when their (scaled) log-time offset is due.
-#include <time.h>
-
 #include <cstdio>
 #include <map>
 #include <thread>
 
 #include "commands.hpp"
+#include "hal/common/monotonic.hpp"
 #include "hal/replay/mcap_source.hpp"
 #include "republisher.hpp"
 
@@ -15,11 +14,7 @@ namespace bcnav::tools::replay {
 
 namespace {
 
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using hal::monotonic_ns;  // the host clock the boards use
 
 // Sleeps until `t` in slices, so a signal stops a long gap in the recording promptly.
 bool sleep_until(std::int64_t t, const std::atomic<bool>& stop) {

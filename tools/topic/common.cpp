@@ -6,16 +6,12 @@
 
 namespace bcnav::topic {
 
-void install_signal_handlers() { hal::install_stop_signals(); }
-
-bool stop_requested() { return hal::stop_requested(); }
-
 bool sleep_unless_stopped(std::chrono::milliseconds d) {
   return sleep_until_unless_stopped(std::chrono::steady_clock::now() + d);
 }
 
 bool sleep_until_unless_stopped(std::chrono::steady_clock::time_point until) {
-  while (!stop_requested()) {
+  while (!hal::stop_requested()) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= until) return true;
     std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(until - now, std::chrono::milliseconds(20)));
@@ -30,7 +26,7 @@ std::chrono::milliseconds to_ms(double seconds) {
 introspect::TopicInfo wait_for_topic(introspect::IntrospectionParticipant& p, const std::string& name,
                                      const CommonOptions& o) {
   const auto deadline = std::chrono::steady_clock::now() + to_ms(o.timeout_s);
-  while (!stop_requested()) {
+  while (!hal::stop_requested()) {
     if (p.graph().wait_for_writer(name, std::chrono::milliseconds(100))) {
       // Other writers of the same topic may be a moment behind the first.
       p.graph().wait_until_settled(std::chrono::milliseconds(300), std::chrono::milliseconds(1000));

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bcnav_introspect/participant.hpp"
+#include "hal/common/stop_signal.hpp"
 
 namespace bcnav::topic {
 
@@ -24,8 +25,6 @@ class UserError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-void install_signal_handlers();
-bool stop_requested();
 // Sleeps up to `d`, waking early on a signal; false once stopping was requested.
 bool sleep_unless_stopped(std::chrono::milliseconds d);
 bool sleep_until_unless_stopped(std::chrono::steady_clock::time_point until);

@@ -54,7 +54,7 @@ int run_echo(const CommonOptions& o, const std::string& topic_name, bool once, b
   const auto deadline = o.duration_s > 0 ? std::chrono::steady_clock::now() + to_ms(o.duration_s)
                                          : std::chrono::steady_clock::time_point::max();
   long printed = 0;
-  while (!stop_requested() && (count <= 0 || printed < count) &&
+  while (!hal::stop_requested() && (count <= 0 || printed < count) &&
          std::chrono::steady_clock::now() < deadline) {
     std::vector<std::uint8_t> bytes;
     {

@@ -22,7 +22,7 @@ int run_info(const CommonOptions& o, const std::string& topic_name) {
   // A topic with readers only is still worth describing.
   const auto deadline = std::chrono::steady_clock::now() + to_ms(o.timeout_s);
   std::optional<introspect::TopicInfo> topic;
-  while (!stop_requested() && std::chrono::steady_clock::now() < deadline) {
+  while (!hal::stop_requested() && std::chrono::steady_clock::now() < deadline) {
     if ((topic = p.graph().topic(topic_name)) && !topic->writers.empty()) break;
     sleep_unless_stopped(std::chrono::milliseconds(50));
   }

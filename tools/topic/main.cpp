@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   info->add_option("topic", topic, "topic name")->required();
 
   CLI11_PARSE(app, argc, argv);
-  install_signal_handlers();
+  bcnav::hal::install_stop_signals();
   try {
     if (*list) return run_list(o);
     if (*echo) return run_echo(o, topic, once, full, field, csv, count);

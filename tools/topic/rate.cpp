@@ -28,7 +28,7 @@ int run_hz(const CommonOptions& o, const std::string& topic_name, std::size_t wi
   // Print on a fixed one-second schedule (never drifting), and once more at the deadline.
   auto next = start;
   bool first = true;
-  while (!stop_requested()) {
+  while (!hal::stop_requested()) {
     next = std::min(next + std::chrono::seconds(1), deadline);
     sleep_until_unless_stopped(next);
     Summary s;
