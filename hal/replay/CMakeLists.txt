@@ -7,7 +7,8 @@ add_library(bcnav_replay_core STATIC
   message_source.cpp  # the source interface, in-memory recordings
   mcap_source.cpp     # MCAP files
   tick_assembler.cpp  # messages -> lockstep ticks
-  drive_compare.cpp)  # recorded vs replayed drive commands
+  drive_compare.cpp   # recorded vs replayed drive commands
+  log_time_order.cpp) # any source read back in log-time order (timed replay)
 target_include_directories(bcnav_replay_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bcnav_replay_core PUBLIC bcnav_msgs PRIVATE bcnav_mcap)
 bcnav_project_target(bcnav_replay_core)

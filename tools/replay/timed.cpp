@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "hal/common/monotonic.hpp"
+#include "hal/replay/log_time_order.hpp"
 #include "hal/replay/mcap_source.hpp"
 #include "republisher.hpp"
 
@@ -15,6 +16,9 @@ namespace bcnav::tools::replay {
 namespace {
 
 using hal::monotonic_ns;  // the host clock the boards use
+
+// How far out of log-time order a recorded message may be and still be replayed in its place.
+constexpr std::uint64_t kReorderWindowNs = 2'000'000'000;
 
 // Sleeps until `t` in slices, so a signal stops a long gap in the recording promptly.
 bool sleep_until(std::int64_t t, const std::atomic<bool>& stop) {
@@ -58,7 +62,9 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
     std::uint64_t published = 0, failed = 0;
     int pass = 0;
     do {
-      bcnav::replay::McapSource source(o.path);
+      bcnav::replay::McapSource file(o.path);
+      // The file's order is the recorder's, not always log-time order (docs/tools.md).
+      bcnav::replay::LogTimeOrder source(file, kReorderWindowNs);
       std::optional<std::uint64_t> first_log;
       std::int64_t wall0 = 0;
       source.read([&](const bcnav::replay::RecordedMessage& m) {
@@ -67,7 +73,9 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
           first_log = m.log_time_ns;
           wall0 = monotonic_ns();
         }
-        const double at_s = static_cast<double>(m.log_time_ns - *first_log) * 1e-9;
+        // Signed: a late message (before the first) is simply due at once.
+        const double at_s =
+            static_cast<double>(static_cast<std::int64_t>(m.log_time_ns - *first_log)) * 1e-9;
         if (at_s < o.start_s) return true;
         if (o.end_s > 0.0 && at_s > o.end_s) return false;
         const auto w = writers.find(std::string(m.topic));
@@ -82,9 +90,12 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
                      static_cast<unsigned long long>(d.offset), d.what.c_str());
       }
       ++pass;
-      std::printf("[bcnav-replay] pass %d: %llu samples published, %llu refused\n", pass,
-                  static_cast<unsigned long long>(published),
-                  static_cast<unsigned long long>(failed));
+      std::printf("[bcnav-replay] pass %d: %llu samples published, %llu refused, %llu out of "
+                  "log-time order by more than %.0f s\n",
+                  pass, static_cast<unsigned long long>(published),
+                  static_cast<unsigned long long>(failed),
+                  static_cast<unsigned long long>(source.late()),
+                  static_cast<double>(kReorderWindowNs) * 1e-9);
       std::fflush(stdout);
     } while (o.loop && !stop.load());
     for (const auto& [name, w] : writers) {

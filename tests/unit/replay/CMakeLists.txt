@@ -13,3 +13,7 @@ if(NOT BCNAV_SANITIZE)
     SOURCES test_replay_board_alloc.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
     LIBS bcnav_hal_replay)
 endif()
+
+bcnav_gtest(test_replay_order LABEL unit
+  SOURCES test_log_time_order.cpp
+  LIBS bcnav_replay_core)
