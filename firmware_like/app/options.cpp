@@ -31,8 +31,11 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
                  "safety layer) | test (CNN drives alone, no training)")
       ->check(CLI::IsMember({"train-laser", "train-cnn", "test"}))
       ->capture_default_str();
-  app.add_option("--policy", policy, "CNN driving policy: paper (the paper's rule) | clearance")
-      ->check(CLI::IsMember({"paper", "clearance"}))
+  app.add_option("--policy", policy,
+                 "driver in train-cnn and test: paper (the paper's rule on the CNN) | clearance "
+                 "(ours, on the CNN) | laser (baseline: the laser policy) | blind (baseline: "
+                 "ignores perception)")
+      ->check(CLI::IsMember({"paper", "clearance", "laser", "blind"}))
       ->capture_default_str();
   app.add_option("--infer", infer, "inference: float | int8 (requantized after every update)")
       ->check(CLI::IsMember({"float", "int8"}))

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <tuple>
+#include <utility>
 
 namespace bcnav::fw::control {
 
@@ -45,7 +47,7 @@ PolicyConfig seeded(PolicyConfig c, std::uint64_t seed) {
 }
 
 // Where a tick's drive command came from (the event log's v3).
-enum Source : std::uint8_t { kSourceFailsafe, kSourceLaser, kSourceCnn, kSourceSafety };
+enum Source : std::uint8_t { kSourceFailsafe, kSourceLaser, kSourceCnn, kSourceSafety, kSourceBlind };
 
 }  // namespace
 
@@ -73,12 +75,23 @@ const char* to_string(Inference inference) {
 }
 
 const char* to_string(CnnPolicy policy) {
-  return policy == CnnPolicy::kPaper ? "paper" : "clearance";
+  switch (policy) {
+    case CnnPolicy::kPaper:
+      return "paper";
+    case CnnPolicy::kClearance:
+      return "clearance";
+    case CnnPolicy::kLaser:
+      return "laser";
+    case CnnPolicy::kBlind:
+      return "blind";
+  }
+  return "?";
 }
 
 std::optional<CnnPolicy> parse_cnn_policy(std::string_view text) {
-  if (text == "paper") return CnnPolicy::kPaper;
-  if (text == "clearance") return CnnPolicy::kClearance;
+  for (CnnPolicy p : {CnnPolicy::kPaper, CnnPolicy::kClearance, CnnPolicy::kLaser, CnnPolicy::kBlind}) {
+    if (text == to_string(p)) return p;
+  }
   return std::nullopt;
 }
 
@@ -97,6 +110,7 @@ Controller::Controller(hal::Board board, Learner& learner, EventLog& log,
       laser_policy_(seeded(config.laser_policy, config.seed)),
       cnn_paper_(seeded(config.cnn_paper, config.seed)),
       clearance_(seeded(config.clearance, config.seed)),
+      blind_(seeded(config.blind, config.seed)),
       safety_(config.safety),
       reference_(reference),
       image_(std::make_unique<hal::ImageData>()) {
@@ -252,28 +266,40 @@ void Controller::policy() {
   } else {
     const cells::ScanView view = cells::view_of(scan_);
     const bool cnn_can_drive = cells::is_boundary(config_.labels.kind) && have_prediction_;
+    const bool baseline =
+        config_.cnn_policy == CnnPolicy::kLaser || config_.cnn_policy == CnnPolicy::kBlind;
     const auto predicted =
         std::span<const float>(predicted_.data(), static_cast<std::size_t>(cells_));
-    auto cnn_step = [&] {
-      return config_.cnn_policy == CnnPolicy::kPaper ? cnn_paper_.step(predicted, dt)
-                                                     : clearance_.step(predicted, dt);
+    // The mode's driver and where its command comes from.
+    auto drive = [&]() -> std::pair<nav::Twist, Source> {
+      switch (config_.cnn_policy) {
+        case CnnPolicy::kPaper:
+          return {cnn_paper_.step(predicted, dt), kSourceCnn};
+        case CnnPolicy::kClearance:
+          return {clearance_.step(predicted, dt), kSourceCnn};
+        case CnnPolicy::kLaser:
+          return {laser_policy_.step(view, dt), kSourceLaser};
+        case CnnPolicy::kBlind:
+          return {blind_.step(dt), kSourceBlind};
+      }
+      return {nav::Twist{}, kSourceFailsafe};
     };
-    if (config_.mode == Mode::kTrainLaser || !cnn_can_drive) {
+    if (config_.mode == Mode::kTrainLaser || (!cnn_can_drive && !baseline)) {
       // Grid and head-direction cells say nothing about walls: the laser drives those runs.
       command_ = laser_policy_.step(view, dt);
       command_source_ = kSourceLaser;
     } else if (config_.mode == Mode::kTrainCnn) {
-      const nav::Twist cnn = cnn_step();
+      const auto [driven, source] = drive();
       if (const auto take_over = safety_.step(view, contact_, dt)) {
         command_ = *take_over;
         command_source_ = kSourceSafety;
       } else {
-        command_ = cnn;
-        command_source_ = kSourceCnn;
+        command_ = driven;
+        command_source_ = source;
       }
     } else {
-      command_ = cnn_step();  // test: the laser is read for scoring only
-      command_source_ = kSourceCnn;
+      // test: the laser is read for scoring only (and by the laser baseline)
+      std::tie(command_, command_source_) = drive();
     }
   }
   if (failsafe != failsafe_was_active_) {

@@ -27,6 +27,7 @@
 #include "control/rate_loop.hpp"
 #include "control/stage_stats.hpp"
 #include "hal/board.hpp"
+#include "nav/blind_policy.hpp"
 #include "nav/clearance_policy.hpp"
 #include "nav/cnn_paper_policy.hpp"
 #include "nav/laser_policy.hpp"
@@ -45,7 +46,10 @@ std::optional<Mode> parse_mode(std::string_view text);
 enum class Inference : std::uint8_t { kFloat, kInt8 };
 const char* to_string(Inference inference);
 
-enum class CnnPolicy : std::uint8_t { kPaper, kClearance };
+// The driver in the CNN modes (train-cnn, test): one of the CNN's policies, or one of the
+// experiment's baselines - the laser policy (the upper bound) and a blind one that ignores
+// perception (the lower bound) - so that all of them run through the same loop, scored alike.
+enum class CnnPolicy : std::uint8_t { kPaper, kClearance, kLaser, kBlind };
 const char* to_string(CnnPolicy policy);
 std::optional<CnnPolicy> parse_cnn_policy(std::string_view text);
 
@@ -66,6 +70,7 @@ struct ControllerConfig {
   nav::LaserPolicyConfig laser_policy{};
   nav::CnnPaperPolicyConfig cnn_paper{};
   nav::ClearancePolicyConfig clearance{};
+  nav::BlindPolicyConfig blind{};
   nav::SafetyConfig safety{};
 };
 
@@ -130,6 +135,7 @@ class Controller {
   nav::LaserPolicy laser_policy_;
   nav::CnnPaperPolicy cnn_paper_;
   nav::ClearancePolicy clearance_;
+  nav::BlindPolicy blind_;
   nav::SafetyLayer safety_;
   nn::Model* reference_;
   std::array<float, hal::kMaxCells> reference_out_{};

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cells/scan_view.hpp"
+#include "nav/blind_policy.hpp"
 #include "nav/clearance_policy.hpp"
 #include "nav/cnn_paper_policy.hpp"
 #include "nav/laser_policy.hpp"
@@ -303,6 +304,56 @@ TEST(SafetyLayer, BackingStopsWhenSomethingIsBehind) {
   ASSERT_TRUE(t.has_value());
   EXPECT_DOUBLE_EQ(t->linear_mps, 0.0);
   EXPECT_EQ(s.phase(), SafetyLayer::Phase::kTurning);
+}
+
+}  // namespace
+}  // namespace bcnav::fw::nav
+
+namespace bcnav::fw::nav {
+namespace {
+
+// The blind baseline: legs of forward driving and of turning in place alternate, with lengths
+// within the configured ranges, both turn directions, and the same sequence for the same seed.
+TEST(BlindPolicy, AlternatesLegsWithinTheirRangesReproducibly) {
+  const double dt = 0.05;
+  BlindPolicy a(BlindPolicyConfig{.seed = 3}), b(BlindPolicyConfig{.seed = 3});
+  BlindPolicy other(BlindPolicyConfig{.seed = 4});
+  std::vector<double> forward_legs, turn_legs;
+  bool turning = false, signs[2] = {false, false}, differs = false;
+  double leg = 0.0;
+  for (int i = 0; i < 20 * 600; ++i) {  // 10 minutes
+    const Twist t = a.step(dt);
+    const Twist u = b.step(dt);
+    ASSERT_EQ(t.linear_mps, u.linear_mps);
+    ASSERT_EQ(t.angular_rps, u.angular_rps);
+    const Twist o = other.step(dt);
+    differs = differs || o.angular_rps != t.angular_rps;
+    const bool now_turning = t.angular_rps != 0.0;
+    if (now_turning) {
+      EXPECT_EQ(t.linear_mps, 0.0);
+      EXPECT_DOUBLE_EQ(std::abs(t.angular_rps), 0.4);
+      signs[t.angular_rps > 0] = true;
+    } else {
+      EXPECT_DOUBLE_EQ(t.linear_mps, 1.0);
+    }
+    if (now_turning != turning) {
+      (turning ? turn_legs : forward_legs).push_back(leg);
+      leg = 0.0;
+      turning = now_turning;
+    }
+    leg += dt;
+  }
+  ASSERT_GT(turn_legs.size(), 10u);
+  for (double l : forward_legs) {
+    EXPECT_GE(l, 2.0 - 1e-9);
+    EXPECT_LE(l, 8.0 + dt);
+  }
+  for (double l : turn_legs) {
+    EXPECT_GE(l, 1.0 - 1e-9);
+    EXPECT_LE(l, 5.0 + dt);
+  }
+  EXPECT_TRUE(signs[0] && signs[1]);
+  EXPECT_TRUE(differs);
 }
 
 }  // namespace
