@@ -21,7 +21,7 @@ packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
   # libraries
-  libeigen3-dev libsimbody-dev libopencv-dev libyaml-cpp-dev libcli11-dev
+  libeigen3-dev libsimbody-dev libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   # DDS: Fast DDS 2.9, Fast CDR, the IDL compiler and the fastdds CLI
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # MCAP recordings (bcnav_mcap): zstd and lz4 chunks, zlib's CRC32

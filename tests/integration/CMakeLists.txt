@@ -37,3 +37,15 @@ bcnav_gtest(test_record LABEL integration TIMEOUT 300
   LIBS bcnav_wire bcnav_mcap)
 target_compile_definitions(test_record PRIVATE BCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_record bcnav-sim bcnav-record bcnav-drive-script)
+
+# bcnav-experiment end to end: the smoke protocol over the real processes, a failing child,
+# and Ctrl-C.
+if(TARGET bcnav-experiment)
+  bcnav_gtest(test_experiment LABEL integration TIMEOUT 600
+    SOURCES experiment_test.cpp
+    LIBS bcnav_mcap nlohmann_json::nlohmann_json)
+  add_dependencies(test_experiment bcnav-experiment bcnav-sim bcnav-controller bcnav-record)
+  if(TARGET bcnav-report)
+    add_dependencies(test_experiment bcnav-report)
+  endif()
+endif()

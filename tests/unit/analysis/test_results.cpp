@@ -1,0 +1,237 @@
+// The manifest round trip, and results from a small synthetic experiment folder: test episodes
+// of b8 and the laser baseline, training runs, and runs that failed or never ran.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "analysis/manifest.hpp"
+#include "analysis/results.hpp"
+#include "unit/analysis/synthetic_run.hpp"
+
+namespace bcnav::tools::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const char* what) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("bcnav_ana_" + std::string(what) + "_" + std::to_string(::getpid()) + "_" +
+                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Manifest, RoundTrip) {
+  const fs::path d = temp_dir("manifest");
+  Manifest m;
+  m.protocol = "smoke";
+  m.segment_s = 12.5;
+  m.train_worlds = {"train_open_square", "train_l_shape"};
+  m.test_worlds = {"test_maze"};
+  m.variants = {"b8", "b12"};
+  m.seeds = {1, 7};
+  m.started_utc = "2024-01-02T03:04:05Z";
+  RunEntry r;
+  r.id = "b8/seed7/test/test_maze-e0";
+  r.variant = "b8";
+  r.seed = 7;
+  r.phase = "test";
+  r.status = "failed";
+  r.error = "bcnav-sim exited 1";
+  r.duration_s = 30;
+  m.runs = {r};
+  write_manifest(m, (d / "experiment.json").string());
+  const Manifest back = read_manifest((d / "experiment.json").string());
+  EXPECT_EQ(back.protocol, "smoke");
+  EXPECT_DOUBLE_EQ(back.segment_s, 12.5);
+  EXPECT_EQ(back.train_worlds, m.train_worlds);
+  EXPECT_EQ(back.seeds, m.seeds);
+  ASSERT_EQ(back.runs.size(), 1u);
+  EXPECT_EQ(back.runs[0].id, r.id);
+  EXPECT_EQ(back.runs[0].seed, 7u);
+  EXPECT_EQ(back.runs[0].status, "failed");
+  EXPECT_EQ(back.runs[0].error, r.error);
+  EXPECT_THROW(read_manifest((d / "missing.json").string()), std::runtime_error);
+  fs::remove_all(d);
+}
+
+class Experiment : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = temp_dir("experiment");
+    std::ofstream((dir_ / "room.yaml").string()) << test::room_yaml();
+    m_.protocol = "smoke";
+    m_.variants = {"b8"};
+    m_.seeds = {1};
+    m_.test_worlds = {"room.yaml"};
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  RunEntry& add_run(const std::string& id, const std::string& variant, const std::string& phase,
+                    int cycle, const std::string& status) {
+    RunEntry r;
+    r.id = id;
+    r.variant = variant;
+    r.cells = variant == "laser" || variant == "blind" ? "b8" : variant;
+    r.seed = 1;
+    r.phase = phase;
+    r.cycle = cycle;
+    r.world = "ana_room";
+    r.world_path = "room.yaml";  // relative to the experiment folder
+    r.dir = id;
+    r.recording = id + "/run.mcap";
+    r.event_log = id + "/events.csv";
+    r.status = status;
+    m_.runs.push_back(r);
+    return m_.runs.back();
+  }
+
+  // A test episode: 10 s at 20 Hz driving east at `speed` from (1, 2), `contacts` contact
+  // begins, every frame predicting `err` above the target on every cell of 8.
+  void write_episode(const RunEntry& r, double speed, int contacts, float err, int interventions = 0) {
+    fs::create_directories(dir_ / r.dir);
+    test::McapRun run((dir_ / r.recording).string());
+    for (int k = 0; k <= 200; ++k) {
+      const double t = 0.05 * k;
+      run.pose(t, 1.0 + std::min(2.0, speed * t), 2.0, 0.0, speed);
+      if (k < contacts) run.contact(t + 0.01, msg::CONTACT_BEGIN);
+      if (k % 10 == 0) {
+        const float tgt = k % 20 == 0 ? 0.2f : 0.6f;
+        run.activations(t, msg::CELLS_B8, std::vector<float>(8, tgt + err), std::vector<float>(8, tgt), 0);
+      }
+      run.tick(t);
+    }
+    test::EventLogWriter log((dir_ / r.event_log).string());
+    for (int i = 1; i <= interventions; ++i) log.row("intervention", 1.0 * i, i);
+  }
+
+  void write_training(const RunEntry& r, const std::vector<double>& losses, int interventions) {
+    fs::create_directories(dir_ / r.dir);
+    {
+      test::McapRun run((dir_ / r.recording).string());
+      for (int k = 0; k <= 20; ++k) {
+        run.pose(0.05 * k, 1.0, 1.0, 0.0, 0.0);
+        run.tick(0.05 * k);
+      }
+    }
+    test::EventLogWriter log((dir_ / r.event_log).string());
+    for (std::size_t i = 0; i < losses.size(); ++i) log.row("train", 0.5 * static_cast<double>(i), losses[i], static_cast<double>(i + 1));
+    for (int i = 1; i <= interventions; ++i) log.row("intervention", 1.0 * i, i);
+  }
+
+  fs::path dir_;
+  Manifest m_;
+};
+
+TEST_F(Experiment, ResultsFromASyntheticExperiment) {
+  // Training: cycle 1 losses fall 1.0 -> 0.1 (10 rows), cycle 3 steady at 0.04, 2 interventions.
+  std::vector<double> c1;
+  for (int i = 0; i < 10; ++i) c1.push_back(1.0 - 0.1 * i);
+  write_training(add_run("b8/seed1/train/c1", "b8", "train", 1, "done"), c1, 0);
+  write_training(add_run("b8/seed1/train/c3", "b8", "train", 3, "done"), std::vector<double>(10, 0.04), 2);
+  // Tests: b8 two episodes (one clean, one with a contact), laser clean; plus a failed, an
+  // interrupted and a pending run, and a done run whose recording is missing.
+  write_episode(add_run("b8/seed1/test/e0", "b8", "test", 0, "done"), 1.0, 0, 0.1f);
+  auto& e1 = add_run("b8/seed1/test/e1", "b8", "test", 0, "done");
+  e1.episode = 1;
+  write_episode(e1, 0.5, 1, 0.1f, 3);
+  write_episode(add_run("laser/seed1/test/e0", "laser", "test", 0, "done"), 1.0, 0, 0.0f);
+  add_run("b12/seed1/test/e0", "b12", "test", 0, "failed").error = "bcnav-controller exited 2";
+  add_run("b12/seed1/test/e1", "b12", "test", 0, "interrupted");
+  add_run("b12/seed1/test/e2", "b12", "test", 0, "pending");
+  add_run("blind/seed1/test/e0", "blind", "test", 0, "done");  // files never written
+
+  const Results r = compute_results(m_, dir_.string());
+  EXPECT_EQ(r.runs_total, 9);
+  EXPECT_EQ(r.runs_used, 5);
+  ASSERT_EQ(r.skipped.size(), 4u);
+  EXPECT_EQ(r.skipped[0].id, "b12/seed1/test/e0");
+  EXPECT_EQ(r.skipped[0].status, "failed");
+  EXPECT_EQ(r.skipped[0].error, "bcnav-controller exited 2");
+  EXPECT_EQ(r.skipped[1].status, "interrupted");
+  EXPECT_EQ(r.skipped[2].status, "pending");
+  EXPECT_EQ(r.skipped[3].status, "unreadable");
+  EXPECT_NE(r.skipped[3].error.find("run.mcap"), std::string::npos) << r.skipped[3].error;
+
+  ASSERT_EQ(r.episodes.size(), 3u);
+  ASSERT_EQ(r.groups.size(), 2u);
+  const GroupResult& b8 = r.groups[0];
+  EXPECT_EQ(b8.variant, "b8");
+  EXPECT_EQ(b8.world, "ana_room");
+  EXPECT_EQ(b8.episodes, 2);
+  EXPECT_EQ(b8.collision_free, 1);
+  EXPECT_EQ(b8.contacts, 1);
+  EXPECT_NEAR(b8.distance_m, 4.0, 1e-9);  // 2 m each (the second at 0.5 m/s reaches 3 m at 4 s)
+  EXPECT_NEAR(b8.contacts_per_100m, 25.0, 1e-6);
+  EXPECT_NEAR(b8.mse, 0.01, 1e-6);  // every cell 0.1 off
+  // Targets 0.2 (11 frames) and 0.6 (10 frames): variance 0.4^2 * p * (1 - p) per cell.
+  EXPECT_NEAR(b8.baseline_mean_mse, 0.16 * 11.0 * 10.0 / (21.0 * 21.0), 1e-6);
+  EXPECT_EQ(b8.interventions, 3);
+  // The synthetic poses report a constant forward speed >= 0.5 m/s: never blocked.
+  EXPECT_NEAR(b8.blocked_s, 0.0, 1e-9);
+  EXPECT_GT(b8.coverage, 0.0);
+  ASSERT_EQ(r.variants.size(), 2u);
+  EXPECT_EQ(r.variants[1].variant, "laser");
+  EXPECT_EQ(r.variants[1].collision_free, 1);
+
+  // Training summary: cycle 1 first/last 10% = first/last row (10 rows).
+  const TrainingResult* c1r = nullptr;
+  const TrainingResult* c3r = nullptr;
+  const TrainingResult* all = nullptr;
+  for (const TrainingResult& t : r.training) {
+    if (t.cycle == 1) c1r = &t;
+    if (t.cycle == 3) c3r = &t;
+    if (t.cycle == 0) all = &t;
+  }
+  ASSERT_TRUE(c1r && c3r && all);
+  EXPECT_NEAR(c1r->first10_loss, 1.0, 1e-9);
+  EXPECT_NEAR(c1r->last10_loss, 0.1, 1e-9);
+  EXPECT_EQ(c3r->interventions, 2);
+  EXPECT_EQ(all->samples, 20u);
+  EXPECT_NEAR(all->first10_loss, (1.0 + 0.9) / 2, 1e-9);
+  EXPECT_NEAR(all->last10_loss, 0.04, 1e-9);
+
+  // Targets: b8 fails contacts/100 m and collision-free, passes MSE; b12 not tested.
+  ASSERT_EQ(r.targets.size(), 6u);
+  EXPECT_TRUE(r.targets[0].evaluated);
+  EXPECT_FALSE(r.targets[0].pass);
+  EXPECT_FALSE(r.targets[1].pass);
+  EXPECT_TRUE(r.targets[2].pass);
+  EXPECT_FALSE(r.targets[3].evaluated);
+  // Claims: computed, never assumed.
+  ASSERT_EQ(r.claims.size(), 4u);
+  EXPECT_EQ(r.claims[0].verdict, "not reproduced");  // b8 has 25 contacts/100 m
+  EXPECT_EQ(r.claims[1].verdict, "not tested");      // no b24
+  EXPECT_EQ(r.claims[2].verdict, "reproduced");      // last 10% 0.04
+  EXPECT_EQ(r.claims[3].verdict, "not tested");      // no g24
+
+  write_results(r, dir_.string());
+  ASSERT_TRUE(fs::exists(dir_ / "results.json"));
+  ASSERT_TRUE(fs::exists(dir_ / "results.md"));
+  std::ifstream in((dir_ / "results.json").string());
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["skipped"].size(), 4u);
+  EXPECT_EQ(j["groups"][0]["contacts"], 1);
+  EXPECT_EQ(j["claims"].size(), 4u);
+  const std::string table = format_results_table(r);
+  EXPECT_NE(table.find("b12/seed1/test/e2 [pending]"), std::string::npos) << table;
+  EXPECT_NE(table.find("laser"), std::string::npos);
+  for (std::size_t a = 0, b; a < table.size(); a = b + 1) {
+    b = table.find('\n', a);
+    if (b == std::string::npos) b = table.size();
+    // The tables fit 120 columns (claim lines are prose and may wrap).
+    const std::string line = table.substr(a, b - a);
+    if (line.rfind("  [", 0) != 0) {
+      EXPECT_LE(line.size(), 120u) << line;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bcnav::tools::analysis

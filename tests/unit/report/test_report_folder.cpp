@@ -1,0 +1,290 @@
+// bcnav-report's work on a small synthetic experiment folder: a room world, one training run,
+// b8 and g24 test runs (with camera frames) and a failed run, written as bcnav-experiment and
+// bcnav-record would. Every figure must be a PNG and the page must reference them all, name the
+// failed run, and bad input must fail with the file's name. The page's numbers are the analysis
+// library's: results.json/.md are written when missing and read back, never recomputed, when
+// present.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "analysis/manifest.hpp"
+#include "bcnav_msgs/ActivationsPubSubTypes.h"
+#include "bcnav_msgs/CameraFramePubSubTypes.h"
+#include "bcnav_msgs/DriveCommandPubSubTypes.h"
+#include "bcnav_msgs/Pose2DPubSubTypes.h"
+#include "bcnav_msgs/SimTickPubSubTypes.h"
+#include "cells/place.hpp"
+#include "mcap/mcap.hpp"
+#include "report/report.hpp"
+
+namespace bcnav::tools::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <class PubSubType>
+std::vector<std::uint8_t> cdr(const typename PubSubType::type& sample) {
+  PubSubType type;
+  typename PubSubType::type copy = sample;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
+  if (!type.serialize(&copy, &payload)) throw std::runtime_error("serialize failed");
+  return {payload.data, payload.data + payload.length};
+}
+
+// A recording of a robot circling the room's centre: pose and drive every 50 ms, a camera
+// frame (a 32x32 gradient) and its activations every 100 ms.
+void write_run(const std::string& path, std::uint8_t cells, int count, double seconds) {
+  mcap::WriterOptions o;
+  o.compression = mcap::Compression::kNone;
+  mcap::Writer w(path, o);
+  std::map<std::string, std::uint16_t> channels;
+  std::uint64_t log_ns = 1'700'000'000'000'000'000ULL;
+  std::uint32_t seq = 0;
+  auto put = [&](const std::string& topic, const std::string& type, const std::vector<std::uint8_t>& b) {
+    auto it = channels.find(topic);
+    if (it == channels.end()) {
+      it = channels.emplace(topic, w.add_channel(w.add_schema(type, "omgidl", "// test"), topic, "cdr")).first;
+    }
+    log_ns += 1000;
+    w.write(it->second, seq++, log_ns, log_ns, b);
+  };
+  auto cam = std::make_unique<msg::CameraFrame>();
+  for (int k = 0; k * 0.05 <= seconds; ++k) {
+    const double t = k * 0.05, a = t * 0.8;
+    const double x = 2 + 1.2 * std::cos(a), y = 2 + 1.2 * std::sin(a), yaw = a + M_PI / 2;
+    const auto stamp = static_cast<std::int64_t>(k) * 50'000'000;
+    msg::SimTick tick;
+    tick.header().stamp_ns(stamp);
+    tick.tick(static_cast<std::uint64_t>(k));
+    tick.clock_mode(msg::CLOCK_MODE_LOCKSTEP);
+    put("bcnav/clock", "bcnav::msg::SimTick", cdr<msg::SimTickPubSubType>(tick));
+    msg::Pose2D p;
+    p.header().stamp_ns(stamp);
+    p.x_m(x);
+    p.y_m(y);
+    p.yaw_rad(yaw);
+    p.forward_mps(1.0);
+    put("bcnav/pose", "bcnav::msg::Pose2D", cdr<msg::Pose2DPubSubType>(p));
+    if (k % 2 == 0) {
+      cam->header().stamp_ns(stamp);
+      cam->width(32);
+      cam->height(32);
+      cam->step_bytes(96);
+      cam->encoding(msg::ENCODING_RGB8);
+      for (int i = 0; i < 32 * 96; ++i) cam->data()[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(i + k);
+      put("bcnav/camera", "bcnav::msg::CameraFrame", cdr<msg::CameraFramePubSubType>(*cam));
+      msg::Activations act;
+      act.header().stamp_ns(stamp);
+      std::array<float, 24> g{};
+      fw::cells::grid_cells(x, y, g);
+      float loss = 0;
+      for (int c = 0; c < count; ++c) {
+        const float target = cells == msg::CELLS_G24 ? g[static_cast<std::size_t>(c)]
+                                                     : static_cast<float>(0.5 + 0.5 * std::cos(a + c));
+        act.target()[static_cast<std::size_t>(c)] = target;
+        act.predicted()[static_cast<std::size_t>(c)] = 0.8f * target + 0.1f;
+        loss += std::pow(0.2f * target - 0.1f, 2.0f) / static_cast<float>(count);
+      }
+      act.loss(loss);
+      act.cells(cells);
+      act.count(static_cast<std::uint8_t>(count));
+      put("bcnav/activations", "bcnav::msg::Activations", cdr<msg::ActivationsPubSubType>(act));
+    }
+    msg::DriveCommand d;
+    d.header().stamp_ns(stamp);
+    d.linear_mps(1.0);
+    d.angular_rps(0.8);
+    put("bcnav/drive", "bcnav::msg::DriveCommand", cdr<msg::DriveCommandPubSubType>(d));
+  }
+  w.close();
+}
+
+void write_event_log(const std::string& path, int samples) {
+  std::ofstream f(path);
+  f << "kind,stamp_ns,tick,v0,v1,v2,v3,text\n";
+  for (int i = 0; i < samples; ++i) {
+    f << "train," << i * 100'000'000LL << "," << 2 * i << "," << 0.02 + 0.2 / (1 + i) << ","
+      << i + 1 << ",0.3,nan,\"\"\n";
+  }
+}
+
+class ReportFolder : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("bcnav_report_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "room.yaml") << R"(bcnav_world: 1
+name: report_room
+role: test
+textures:
+  grey: {kind: solid, colors: [[128, 128, 128]]}
+floor: grey
+ceiling: grey
+walls:
+  - {polygon: [[0, 0], [4, 0], [4, 4], [0, 4]], texture: grey}
+spawns: [{x: 1, y: 1, yaw_deg: 0}]
+)";
+    m_.protocol = "smoke";
+    m_.train_worlds = {"room.yaml"};
+    m_.test_worlds = {"room.yaml"};
+    m_.variants = {"b8", "g24"};
+    m_.seeds = {1};
+    add("b8/seed1/train/c1-w1", "b8", "train", 1, msg::CELLS_B8, 8);
+    add("b8/seed1/test/room-e0", "b8", "test", 0, msg::CELLS_B8, 8);
+    add("g24/seed1/test/room-e0", "g24", "test", 0, msg::CELLS_G24, 24);
+    analysis::RunEntry failed;
+    failed.id = "b12/seed1/test/room-e0";
+    failed.variant = "b12";
+    failed.phase = "test";
+    failed.status = "failed";
+    failed.error = "controller exited with status 3 <stderr>";
+    m_.runs.push_back(failed);
+    analysis::write_manifest(m_, (dir_ / "experiment.json").string());
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void add(const std::string& id, const std::string& variant, const std::string& phase, int cycle,
+           std::uint8_t cells, int count) {
+    analysis::RunEntry r;
+    r.id = id;
+    r.variant = variant;
+    r.cells = variant;
+    r.phase = phase;
+    r.cycle = cycle;
+    r.seed = 1;
+    r.world = "report_room";
+    r.world_path = (dir_ / "room.yaml").string();
+    r.dir = id;
+    r.recording = id + "/run.mcap";
+    r.event_log = id + "/events.csv";
+    r.status = "done";
+    fs::create_directories(dir_ / id);
+    write_run((dir_ / r.recording).string(), cells, count, 6.0);
+    write_event_log((dir_ / r.event_log).string(), phase == "train" ? 60 : 0);
+    m_.runs.push_back(r);
+  }
+
+  static std::string slurp(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(f), {}};
+  }
+
+  fs::path dir_;
+  analysis::Manifest m_;
+};
+
+TEST_F(ReportFolder, WritesPngFiguresAndAPageThatReferencesThem) {
+  const ReportOutput out = write_report(dir_.string());
+  EXPECT_EQ(out.html_path, (dir_ / "report" / "index.html").string());
+  // loss, allocentric, loss map, camera for b8; loss map and grid for g24; the variant bars.
+  EXPECT_EQ(out.figures.size(), 7u);
+  const std::string html = slurp(out.html_path);
+  const std::string png_signature("\x89PNG\r\n\x1a\n", 8);
+  for (const auto& f : out.figures) {
+    EXPECT_EQ(slurp(f).substr(0, 8), png_signature) << f;
+    const std::string name = fs::path(f).filename().string();
+    EXPECT_NE(html.find("src=\"" + name + "\""), std::string::npos) << name;
+  }
+  for (const char* stem : {"loss_b8_seed1", "allocentric_b8_report_room", "lossmap_g24_report_room",
+                           "grid_g24_report_room", "camera_b8_report_room", "variants"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "report" / (std::string(stem) + ".png"))) << stem;
+  }
+  // The failed run is named, its error escaped.
+  EXPECT_NE(html.find("b12/seed1/test/room-e0"), std::string::npos);
+  EXPECT_NE(html.find("status 3 &lt;stderr&gt;"), std::string::npos);
+  // The folder had no results: they were computed and written, and the page shows them.
+  ASSERT_TRUE(fs::exists(dir_ / "results.json"));
+  ASSERT_TRUE(fs::exists(dir_ / "results.md"));
+  const auto results = nlohmann::json::parse(slurp(dir_ / "results.json"));
+  ASSERT_EQ(results.at("variants").size(), 2u);
+  EXPECT_EQ(results["variants"][0]["variant"], "b8");
+  EXPECT_EQ(results["variants"][0]["episodes"], 1);
+  EXPECT_EQ(results["variants"][1]["variant"], "g24");
+  EXPECT_NE(slurp(dir_ / "results.md").find("| b8 |"), std::string::npos);
+  EXPECT_NE(html.find("Per variant, seed and test world"), std::string::npos);
+  bool noted = false;
+  for (const auto& n : out.notes)
+    noted = noted || n.find("results.json or results.md was missing") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+TEST_F(ReportFolder, ExistingResultsAreTheSourceOfThePagesNumbers) {
+  write_report(dir_.string());
+  // Edit the written results: the page must show these, and must not rewrite either file.
+  auto results = nlohmann::json::parse(slurp(dir_ / "results.json"));
+  results["variants"][0]["mse"] = 0.4321;
+  results["variants"][0]["contacts"] = 2;
+  results["variants"][0]["contacts_per_100m"] = nullptr;  // as written for +inf
+  const std::string edited = results.dump(2);
+  std::ofstream(dir_ / "results.json", std::ios::trunc) << edited;
+  const std::string md = slurp(dir_ / "results.md");
+  const ReportOutput out = write_report(dir_.string());
+  const std::string html = slurp(out.html_path);
+  EXPECT_NE(html.find("<td>0.4321</td>"), std::string::npos);
+  EXPECT_NE(html.find("inf (no distance)"), std::string::npos);
+  EXPECT_EQ(slurp(dir_ / "results.json"), edited);
+  EXPECT_EQ(slurp(dir_ / "results.md"), md);
+  EXPECT_TRUE(fs::exists(dir_ / "report" / "variants.png"));
+  for (const auto& n : out.notes) EXPECT_EQ(n.find("results.json"), std::string::npos) << n;
+
+  // Without results.md both are computed again: the edit is gone.
+  fs::remove(dir_ / "results.md");
+  write_report(dir_.string());
+  EXPECT_TRUE(fs::exists(dir_ / "results.md"));
+  EXPECT_NE(nlohmann::json::parse(slurp(dir_ / "results.json"))["variants"][0]["mse"], 0.4321);
+}
+
+TEST_F(ReportFolder, CorruptResultsJsonNamesTheFile) {
+  std::ofstream(dir_ / "results.json")
+      << "{ \"variants\": [{\"variant\": \"b8\"}], \"groups\": [] }";
+  std::ofstream(dir_ / "results.md") << "# Results\n";
+  try {
+    write_report(dir_.string());
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("results.json"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ReportFolder, WithoutG24ThePageSaysSo) {
+  std::erase_if(m_.runs, [](const analysis::RunEntry& r) { return r.variant == "g24"; });
+  analysis::write_manifest(m_, (dir_ / "experiment.json").string());
+  const ReportOutput out = write_report(dir_.string());
+  EXPECT_NE(slurp(out.html_path).find("No g24"), std::string::npos);
+}
+
+TEST_F(ReportFolder, MissingOrCorruptManifestNamesTheFile) {
+  std::ofstream(dir_ / "experiment.json") << "{ not json";
+  try {
+    write_report(dir_.string());
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("experiment.json"), std::string::npos) << e.what();
+  }
+  fs::remove(dir_ / "experiment.json");
+  EXPECT_THROW(write_report(dir_.string()), std::runtime_error);
+}
+
+TEST_F(ReportFolder, CorruptRecordingOfAFinishedRunNamesTheFile) {
+  std::ofstream(dir_ / "b8/seed1/test/room-e0/run.mcap", std::ios::trunc) << "garbage";
+  try {
+    write_report(dir_.string());
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("room-e0/run.mcap"), std::string::npos) << e.what();
+  }
+  // Bad input fails before any results are written from it.
+  EXPECT_FALSE(fs::exists(dir_ / "results.json"));
+}
+
+}  // namespace
+}  // namespace bcnav::tools::report

@@ -1,0 +1,14 @@
+# bcnav_analysis: what an experiment produced, read back and measured - the manifest, runs as
+# tracks (from MCAP recordings and event logs), per-episode metrics, and results.json/.md.
+# Used by bcnav-experiment (results at the end) and bcnav-report (figures).
+add_library(bcnav_analysis STATIC
+  manifest.cpp       # experiment.json
+  track_loader.cpp   # MCAP + event log -> Track
+  metrics.cpp        # per-episode metrics, floor grid and coverage
+  results.cpp        # aggregation, targets, claims; results.json/.md and the terminal table
+  )
+target_include_directories(bcnav_analysis PUBLIC ${PROJECT_SOURCE_DIR}/tools)
+# bcnav_sim_world is public: metrics.hpp takes a sim::World (world/world.hpp).
+target_link_libraries(bcnav_analysis PUBLIC nlohmann_json::nlohmann_json bcnav_sim_world
+                      PRIVATE bcnav_replay_core)
+bcnav_project_target(bcnav_analysis)

@@ -1,0 +1,571 @@
+// compute_results: every run of the manifest read back (tracks, metrics), aggregated per
+// (variant, seed, world) and per variant, checked against the issue's targets and the paper's
+// claims; write_results / format_results_table present them. Verdicts are computed from the
+// measured numbers only.
+#include "analysis/results.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <tuple>
+#include <stdexcept>
+
+#include "world/world_loader.hpp"
+
+namespace bcnav::tools::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Issue targets for the boundary variants that should navigate.
+constexpr double kMaxContactsPer100m = 1.0;
+constexpr double kMinCollisionFree = 0.9;
+constexpr double kMaxMse = 0.03;
+// Paper: training loss settles at 0.02-0.05.
+constexpr double kPaperLossLo = 0.02, kPaperLossHi = 0.05;
+// "Grid cells not predictable": the CNN does not beat the per-cell-mean predictor by more
+// than this fraction of the baseline's MSE.
+constexpr double kGridMargin = 0.05;
+
+std::string join_path(const std::string& dir, const std::string& file) {
+  if (file.empty()) return file;
+  const fs::path p(file);
+  return p.is_absolute() ? file : (fs::path(dir) / p).string();
+}
+
+std::string fmt(double v, int prec = 3) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
+  return buf;
+}
+
+// Worlds are loaded once; the floor grid (coverage) is made once per world.
+class WorldCache {
+ public:
+  explicit WorldCache(std::string dir) : dir_(std::move(dir)) {}
+  const FloorGrid& grid(const RunEntry& run) {
+    const std::string key = run.world_path.empty() ? run.world : run.world_path;
+    auto it = grids_.find(key);
+    if (it != grids_.end()) return it->second;
+    sim::World w;
+    // A world given as a file may be relative to the experiment folder rather than the cwd.
+    const std::string rel = join_path(dir_, key);
+    if (!key.empty() && fs::exists(rel) && !fs::exists(key)) {
+      w = sim::load_world(rel);
+    } else {
+      w = sim::load_world(key);
+    }
+    // Coverage is of the floor reachable from spawn 0, the same for every episode of a world.
+    return grids_.emplace(key, make_floor_grid(w, 0.25, 0)).first->second;
+  }
+
+ private:
+  std::string dir_;
+  std::map<std::string, FloorGrid> grids_;
+};
+
+GroupResult aggregate(const std::vector<const EpisodeResult*>& eps, const std::string& variant,
+                      std::uint64_t seed, const std::string& world) {
+  GroupResult g;
+  g.variant = variant;
+  g.seed = seed;
+  g.world = world;
+  double mse = 0, front = 0, base = 0, cov = 0;
+  int front_frames = 0;
+  for (const EpisodeResult* e : eps) {
+    const EpisodeMetrics& m = e->metrics;
+    ++g.episodes;
+    g.collision_free += m.collision_free ? 1 : 0;
+    g.frames += m.frames;
+    mse += m.mse * m.frames;
+    base += m.baseline_mean_mse * m.frames;
+    if (!m.front.empty()) {
+      front += m.front_mse * m.frames;
+      front_frames += m.frames;
+    }
+    if (g.per_cell_mse.size() < m.per_cell_mse.size()) g.per_cell_mse.resize(m.per_cell_mse.size());
+    for (std::size_t k = 0; k < m.per_cell_mse.size(); ++k) g.per_cell_mse[k] += m.per_cell_mse[k] * m.frames;
+    g.contacts += m.contacts;
+    g.distance_m += m.distance_m;
+    g.interventions += m.interventions;
+    g.duration_s += m.duration_s;
+    g.blocked_s += m.blocked_s;
+    cov += m.coverage.fraction;
+  }
+  if (g.frames > 0) {
+    g.mse = mse / g.frames;
+    g.baseline_mean_mse = base / g.frames;
+    for (double& c : g.per_cell_mse) c /= g.frames;
+  }
+  if (front_frames > 0) g.front_mse = front / front_frames;
+  if (g.episodes > 0) {
+    g.collision_free_fraction = static_cast<double>(g.collision_free) / g.episodes;
+    g.coverage = cov / g.episodes;
+  }
+  g.contacts_per_100m = g.contacts == 0 ? 0.0
+                        : g.distance_m > 0 ? 100.0 * g.contacts / g.distance_m
+                                           : std::numeric_limits<double>::infinity();
+  g.blocked_fraction = g.duration_s > 0 ? g.blocked_s / g.duration_s : 0.0;
+  return g;
+}
+
+struct TrainRun {
+  const RunEntry* run;
+  Track track;
+};
+
+TrainingResult summarize_training(const std::vector<const TrainRun*>& runs, const std::string& variant,
+                                  std::uint64_t seed, int cycle) {
+  TrainingResult t;
+  t.variant = variant;
+  t.seed = seed;
+  t.cycle = cycle;
+  std::vector<double> losses;
+  for (const TrainRun* r : runs) {
+    ++t.runs;
+    for (const TrainSample& s : r->track.training) losses.push_back(s.loss);
+    t.interventions += r->track.interventions;
+    t.contacts += static_cast<int>(r->track.contacts.size());
+    t.distance_m += path_length_m(r->track.poses);
+  }
+  t.samples = losses.size();
+  if (!losses.empty()) {
+    const std::size_t tenth = std::max<std::size_t>(1, losses.size() / 10);
+    double all = 0, first = 0, last = 0;
+    for (double l : losses) all += l;
+    for (std::size_t i = 0; i < tenth; ++i) {
+      first += losses[i];
+      last += losses[losses.size() - 1 - i];
+    }
+    t.mean_loss = all / static_cast<double>(losses.size());
+    t.first10_loss = first / static_cast<double>(tenth);
+    t.last10_loss = last / static_cast<double>(tenth);
+  }
+  return t;
+}
+
+const GroupResult* find_variant(const Results& r, const std::string& v) {
+  for (const GroupResult& g : r.variants) {
+    if (g.variant == v && g.episodes > 0) return &g;
+  }
+  return nullptr;
+}
+
+bool navigates(const GroupResult& g) {
+  return g.contacts_per_100m <= kMaxContactsPer100m && g.collision_free_fraction >= kMinCollisionFree;
+}
+
+std::string nav_evidence(const GroupResult& g) {
+  return g.variant + ": " + fmt(g.contacts_per_100m, 2) + " contacts/100 m (" +
+         std::to_string(g.contacts) + " in " + fmt(g.distance_m, 1) + " m), " +
+         std::to_string(g.collision_free) + "/" + std::to_string(g.episodes) +
+         " episodes collision-free, blocked " + fmt(100 * g.blocked_fraction, 0) + "% of the time, " +
+         fmt(100 * g.coverage, 1) + "% of the floor covered";
+}
+
+void add_targets(Results& r) {
+  for (const char* v : {"b8", "b12"}) {
+    const GroupResult* g = find_variant(r, v);
+    auto add = [&](const char* metric, const char* target, double measured, bool pass) {
+      TargetCheck t;
+      t.variant = v;
+      t.metric = metric;
+      t.target = target;
+      t.evaluated = g != nullptr;
+      t.measured = g ? measured : 0.0;
+      t.pass = g != nullptr && pass;
+      r.targets.push_back(t);
+    };
+    add("contacts_per_100m", "<= 1", g ? g->contacts_per_100m : 0,
+        g && g->contacts_per_100m <= kMaxContactsPer100m);
+    add("collision_free_fraction", ">= 0.90", g ? g->collision_free_fraction : 0,
+        g && g->collision_free_fraction >= kMinCollisionFree);
+    add("mse", "<= 0.03", g ? g->mse : 0, g && g->frames > 0 && g->mse <= kMaxMse);
+  }
+}
+
+void add_claims(Results& r) {
+  const GroupResult* b8 = find_variant(r, "b8");
+  const GroupResult* b12 = find_variant(r, "b12");
+  const GroupResult* b24 = find_variant(r, "b24");
+  const GroupResult* g24 = find_variant(r, "g24");
+  {
+    ClaimCheck c;
+    c.claim = "d = 8 and d = 12 boundary cells navigate the novel test environments";
+    std::string ev;
+    bool all = true;
+    int n = 0;
+    for (const GroupResult* g : {b8, b12}) {
+      if (!g) continue;
+      ++n;
+      if (!ev.empty()) ev += "; ";
+      ev += nav_evidence(*g);
+      all = all && navigates(*g);
+    }
+    if (!b8) ev += (ev.empty() ? "" : "; ") + std::string("b8 not tested");
+    if (!b12) ev += (ev.empty() ? "" : "; ") + std::string("b12 not tested");
+    ev += " (navigates: <= 1 contact/100 m and >= 90% episodes collision-free)";
+    c.evidence = ev;
+    c.verdict = n == 0 ? "not tested" : (all && n == 2 ? "reproduced" : all ? "partly tested, reproduced where tested" : "not reproduced");
+    r.claims.push_back(c);
+  }
+  {
+    ClaimCheck c;
+    c.claim = "d = 24 boundary cells fail to navigate";
+    if (!b24 || (!b8 && !b12)) {
+      c.evidence = !b24 ? "b24 not tested" : "neither b8 nor b12 tested";
+      c.verdict = "not tested";
+    } else {
+      std::string ev = nav_evidence(*b24);
+      double worst_small = 0;  // b24 must do worse than the worse of b8 and b12
+      for (const GroupResult* g : {b8, b12}) {
+        if (!g) continue;
+        worst_small = std::max(worst_small, g->contacts_per_100m);
+        ev += "; vs " + nav_evidence(*g);
+      }
+      c.evidence = ev + " (fails: misses a navigation target and has more contacts/100 m than b8 and b12)";
+      c.verdict = (!navigates(*b24) && b24->contacts_per_100m > worst_small) ? "reproduced" : "not reproduced";
+    }
+    r.claims.push_back(c);
+  }
+  {
+    ClaimCheck c;
+    c.claim = "training loss settles at 0.02-0.05";
+    std::string ev;
+    int n = 0;
+    bool all_in = true;
+    for (const TrainingResult& t : r.training) {
+      if (t.cycle != 0 || t.samples == 0) continue;
+      if (t.variant != "b8" && t.variant != "b12" && t.variant != "b24") continue;
+      ++n;
+      const bool in = t.last10_loss >= kPaperLossLo && t.last10_loss <= kPaperLossHi;
+      all_in = all_in && in;
+      if (!ev.empty()) ev += "; ";
+      ev += t.variant + " seed " + std::to_string(t.seed) + ": last 10% " + fmt(t.last10_loss, 4) +
+            " (first 10% " + fmt(t.first10_loss, 4) + ", " + std::to_string(t.samples) + " samples)";
+    }
+    c.evidence = n == 0 ? "no training rows of a boundary variant" : ev;
+    c.verdict = n == 0 ? "not tested" : all_in ? "reproduced" : "not reproduced";
+    r.claims.push_back(c);
+  }
+  {
+    ClaimCheck c;
+    c.claim = "grid cells cannot be predicted from images";
+    if (!g24 || g24->frames == 0) {
+      c.evidence = "g24 not tested";
+      c.verdict = "not tested";
+    } else {
+      c.evidence = "g24 test MSE " + fmt(g24->mse, 4) + " vs per-cell-mean predictor " +
+                   fmt(g24->baseline_mean_mse, 4) + " over " + std::to_string(g24->frames) +
+                   " frames (not predictable: the CNN does not beat the mean predictor by more "
+                   "than 5%)";
+      c.verdict = g24->mse >= (1.0 - kGridMargin) * g24->baseline_mean_mse ? "reproduced" : "not reproduced";
+    }
+    r.claims.push_back(c);
+  }
+}
+
+}  // namespace
+
+Results compute_results(const Manifest& m, const std::string& experiment_dir) {
+  Results r;
+  r.protocol = m.protocol;
+  r.started_utc = m.started_utc;
+  r.bcnav_version = m.bcnav_version;
+  r.bcnav_revision = m.bcnav_revision;
+  r.runs_total = static_cast<int>(m.runs.size());
+  WorldCache worlds(experiment_dir);
+  std::vector<std::unique_ptr<TrainRun>> train;
+  for (const RunEntry& run : m.runs) {
+    if (run.status != "done") {
+      r.skipped.push_back({run.id, run.status, run.error});
+      continue;
+    }
+    try {
+      if (run.recording.empty()) throw std::runtime_error("run " + run.id + ": no recording in the manifest");
+      Track track = load_track(join_path(experiment_dir, run.recording),
+                               join_path(experiment_dir, run.event_log));
+      if (run.phase == "test") {
+        EpisodeResult e;
+        e.run_id = run.id;
+        e.variant = run.variant;
+        e.seed = run.seed;
+        e.world = run.world;
+        e.episode = run.episode;
+        e.metrics = compute_episode_metrics(track, worlds.grid(run));
+        e.damage = track.damage;
+        r.episodes.push_back(std::move(e));
+      } else {
+        auto t = std::make_unique<TrainRun>();
+        t->run = &run;
+        t->track = std::move(track);
+        train.push_back(std::move(t));
+      }
+      ++r.runs_used;
+    } catch (const std::exception& e) {
+      r.skipped.push_back({run.id, "unreadable", e.what()});
+    }
+  }
+
+  // Groups in the order their first episode appears in the manifest.
+  std::vector<std::tuple<std::string, std::uint64_t, std::string>> keys;
+  std::vector<std::string> variants;
+  for (const EpisodeResult& e : r.episodes) {
+    auto k = std::make_tuple(e.variant, e.seed, e.world);
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+    if (std::find(variants.begin(), variants.end(), e.variant) == variants.end()) variants.push_back(e.variant);
+  }
+  for (const auto& [v, s, w] : keys) {
+    std::vector<const EpisodeResult*> eps;
+    for (const EpisodeResult& e : r.episodes) {
+      if (e.variant == v && e.seed == s && e.world == w) eps.push_back(&e);
+    }
+    r.groups.push_back(aggregate(eps, v, s, w));
+  }
+  for (const std::string& v : variants) {
+    std::vector<const EpisodeResult*> eps;
+    for (const EpisodeResult& e : r.episodes) {
+      if (e.variant == v) eps.push_back(&e);
+    }
+    r.variants.push_back(aggregate(eps, v, 0, "all"));
+  }
+
+  // Training per (variant, seed, cycle) and per (variant, seed) over all cycles (cycle 0).
+  std::vector<std::pair<std::string, std::uint64_t>> vs;
+  for (const auto& t : train) {
+    auto k = std::make_pair(t->run->variant, t->run->seed);
+    if (std::find(vs.begin(), vs.end(), k) == vs.end()) vs.push_back(k);
+  }
+  for (const auto& [v, s] : vs) {
+    std::vector<int> cycles;
+    std::vector<const TrainRun*> all;
+    for (const auto& t : train) {
+      if (t->run->variant != v || t->run->seed != s) continue;
+      all.push_back(t.get());
+      if (std::find(cycles.begin(), cycles.end(), t->run->cycle) == cycles.end()) cycles.push_back(t->run->cycle);
+    }
+    std::sort(cycles.begin(), cycles.end());
+    for (int c : cycles) {
+      std::vector<const TrainRun*> in;
+      for (const TrainRun* t : all) {
+        if (t->run->cycle == c) in.push_back(t);
+      }
+      r.training.push_back(summarize_training(in, v, s, c));
+    }
+    r.training.push_back(summarize_training(all, v, s, 0));
+  }
+
+  add_targets(r);
+  add_claims(r);
+  r.notes = {
+      "MSE: mean over frames of the per-frame mean over cells of (predicted - target)^2, "
+      "recomputed from the recorded bcnav/activations arrays; groups weight episodes by frames.",
+      "Front MSE: cells within +-45 degrees of straight ahead (b8: 7,0,1; b12: 11,0,1).",
+      "Mean baseline: predicting each cell's mean target over the episode (its variance).",
+      "Contacts: bcnav/contact samples with phase CONTACT_BEGIN; collision-free: 0 contacts.",
+      "Distance: sum of displacements between consecutive bcnav/pose samples.",
+      "Blocked: simulated seconds with |forward speed| < 0.05 m/s (turning in place or stopped).",
+      "Coverage: fraction of the reachable free floor (0.25 m grid; cell centre >= robot radius "
+      "from every obstacle, flood-filled from spawn 0) whose centre came within the robot radius "
+      "of the trajectory.",
+      "Training: first/last 10% of the training rows (loss before each update) in run order.",
+      "Variants 'laser' (laser policy, upper bound) and 'blind' (ignores perception, lower "
+      "bound) are measured like the CNN variants; their MSE is of whatever the CNN predicted "
+      "alongside, if anything."};
+  return r;
+}
+
+namespace {
+
+json group_json(const GroupResult& g) {
+  return json{{"variant", g.variant}, {"seed", g.seed}, {"world", g.world},
+              {"episodes", g.episodes}, {"collision_free", g.collision_free},
+              {"collision_free_fraction", g.collision_free_fraction}, {"frames", g.frames},
+              {"mse", g.mse}, {"front_mse", g.front_mse}, {"baseline_mean_mse", g.baseline_mean_mse},
+              {"per_cell_mse", g.per_cell_mse}, {"contacts", g.contacts},
+              {"distance_m", g.distance_m}, {"contacts_per_100m", g.contacts_per_100m},
+              {"interventions", g.interventions}, {"duration_s", g.duration_s},
+              {"blocked_s", g.blocked_s}, {"blocked_fraction", g.blocked_fraction},
+              {"coverage", g.coverage}};
+}
+
+json episode_json(const EpisodeResult& e) {
+  const EpisodeMetrics& m = e.metrics;
+  return json{{"run", e.run_id}, {"variant", e.variant}, {"seed", e.seed}, {"world", e.world},
+              {"episode", e.episode}, {"duration_s", m.duration_s}, {"frames", m.frames},
+              {"cells", m.cell_count}, {"mse", m.mse}, {"stored_mse", m.stored_mse},
+              {"per_cell_mse", m.per_cell_mse}, {"front_cells", m.front},
+              {"front_mse", m.front_mse}, {"baseline_mean_mse", m.baseline_mean_mse},
+              {"contacts", m.contacts}, {"distance_m", m.distance_m},
+              {"contacts_per_100m", m.contacts_per_100m}, {"interventions", m.interventions},
+              {"blocked_s", m.blocked_s}, {"blocked_fraction", m.blocked_fraction},
+              {"commanded_blocked_s", m.commanded_blocked_s},
+              {"coverage", m.coverage.fraction}, {"coverage_cells", m.coverage.visited},
+              {"reachable_cells", m.coverage.reachable}, {"collision_free", m.collision_free},
+              {"damage", e.damage}};
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+std::string seed_text(std::uint64_t s) { return s == 0 ? "all" : std::to_string(s); }
+
+}  // namespace
+
+void write_results(const Results& r, const std::string& experiment_dir) {
+  json j;
+  j["protocol"] = r.protocol;
+  j["started_utc"] = r.started_utc;
+  j["bcnav_version"] = r.bcnav_version;
+  j["bcnav_revision"] = r.bcnav_revision;
+  j["runs_total"] = r.runs_total;
+  j["runs_used"] = r.runs_used;
+  j["skipped"] = json::array();
+  for (const SkippedRun& s : r.skipped) {
+    j["skipped"].push_back({{"id", s.id}, {"status", s.status}, {"error", s.error}});
+  }
+  j["episodes"] = json::array();
+  for (const EpisodeResult& e : r.episodes) j["episodes"].push_back(episode_json(e));
+  j["groups"] = json::array();
+  for (const GroupResult& g : r.groups) j["groups"].push_back(group_json(g));
+  j["variants"] = json::array();
+  for (const GroupResult& g : r.variants) j["variants"].push_back(group_json(g));
+  j["training"] = json::array();
+  for (const TrainingResult& t : r.training) {
+    j["training"].push_back({{"variant", t.variant}, {"seed", t.seed}, {"cycle", t.cycle},
+                             {"runs", t.runs}, {"samples", t.samples}, {"mean_loss", t.mean_loss},
+                             {"first10_loss", t.first10_loss}, {"last10_loss", t.last10_loss},
+                             {"interventions", t.interventions}, {"contacts", t.contacts},
+                             {"distance_m", t.distance_m}});
+  }
+  j["targets"] = json::array();
+  for (const TargetCheck& t : r.targets) {
+    j["targets"].push_back({{"variant", t.variant}, {"metric", t.metric}, {"target", t.target},
+                            {"measured", t.evaluated ? json(t.measured) : json(nullptr)},
+                            {"evaluated", t.evaluated}, {"pass", t.pass}});
+  }
+  j["claims"] = json::array();
+  for (const ClaimCheck& c : r.claims) {
+    j["claims"].push_back({{"claim", c.claim}, {"evidence", c.evidence}, {"verdict", c.verdict}});
+  }
+  j["notes"] = r.notes;
+  // Non-finite numbers (contacts/100 m with no distance) are written as null by nlohmann.
+  write_file((fs::path(experiment_dir) / "results.json").string(), j.dump(2) + "\n");
+
+  std::ostringstream md;
+  md << "# Results\n\nProtocol `" << r.protocol << "`, started " << r.started_utc << ", bcnav "
+     << r.bcnav_version << " (" << r.bcnav_revision << "). Runs: " << r.runs_used << " of "
+     << r.runs_total << " used.\n\n";
+  if (!r.skipped.empty()) {
+    md << "## Runs not used (" << r.skipped.size() << ")\n\n| run | status | error |\n|---|---|---|\n";
+    for (const SkippedRun& s : r.skipped) md << "| " << s.id << " | " << s.status << " | " << s.error << " |\n";
+    md << "\n";
+  }
+  auto group_table = [&](const std::vector<GroupResult>& gs) {
+    md << "| variant | seed | world | episodes | collision-free | MSE | front MSE | mean-baseline MSE "
+          "| contacts | distance m | contacts/100 m | interventions | blocked s | coverage |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const GroupResult& g : gs) {
+      md << "| " << g.variant << " | " << seed_text(g.seed) << " | " << g.world << " | " << g.episodes
+         << " | " << g.collision_free << "/" << g.episodes << " | " << fmt(g.mse, 4) << " | "
+         << fmt(g.front_mse, 4) << " | " << fmt(g.baseline_mean_mse, 4) << " | " << g.contacts << " | "
+         << fmt(g.distance_m, 1) << " | " << fmt(g.contacts_per_100m, 2) << " | " << g.interventions
+         << " | " << fmt(g.blocked_s, 1) << " | " << fmt(100 * g.coverage, 1) << "% |\n";
+    }
+    md << "\n";
+  };
+  md << "## Per variant (all seeds and test worlds)\n\n";
+  group_table(r.variants);
+  md << "## Per variant, seed and test world\n\n";
+  group_table(r.groups);
+  md << "## Targets\n\n| variant | metric | target | measured | result |\n|---|---|---|---|---|\n";
+  for (const TargetCheck& t : r.targets) {
+    md << "| " << t.variant << " | " << t.metric << " | " << t.target << " | "
+       << (t.evaluated ? fmt(t.measured, 3) : "-") << " | "
+       << (!t.evaluated ? "not tested" : t.pass ? "pass" : "FAIL") << " |\n";
+  }
+  md << "\n## The paper's claims\n\n| claim | measured | verdict |\n|---|---|---|\n";
+  for (const ClaimCheck& c : r.claims) md << "| " << c.claim << " | " << c.evidence << " | " << c.verdict << " |\n";
+  md << "\n## Training\n\n| variant | seed | cycle | runs | samples | mean loss | first 10% | last 10% "
+        "| interventions | contacts |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const TrainingResult& t : r.training) {
+    md << "| " << t.variant << " | " << t.seed << " | " << (t.cycle == 0 ? "all" : std::to_string(t.cycle))
+       << " | " << t.runs << " | " << t.samples << " | " << fmt(t.mean_loss, 4) << " | "
+       << fmt(t.first10_loss, 4) << " | " << fmt(t.last10_loss, 4) << " | " << t.interventions << " | "
+       << t.contacts << " |\n";
+  }
+  md << "\n## Definitions\n\n";
+  for (const std::string& n : r.notes) md << "- " << n << "\n";
+  write_file((fs::path(experiment_dir) / "results.md").string(), md.str());
+}
+
+std::string format_results_table(const Results& r) {
+  std::ostringstream o;
+  char line[256];
+  auto row = [&](const GroupResult& g) {
+    std::snprintf(line, sizeof line,
+                  "%-7s %-4s %-18.18s %4d %5d/%-3d %7s %7s %7s %5d %8s %7s %5d %7s %6s\n",
+                  g.variant.c_str(), seed_text(g.seed).c_str(), g.world.c_str(), g.episodes,
+                  g.collision_free, g.episodes, fmt(g.mse, 4).c_str(), fmt(g.front_mse, 4).c_str(),
+                  fmt(g.baseline_mean_mse, 4).c_str(), g.contacts, fmt(g.distance_m, 1).c_str(),
+                  fmt(g.contacts_per_100m, 2).c_str(), g.interventions, fmt(g.blocked_s, 1).c_str(),
+                  (fmt(100 * g.coverage, 1) + "%").c_str());
+    o << line;
+  };
+  std::snprintf(line, sizeof line, "%-7s %-4s %-18s %4s %9s %7s %7s %7s %5s %8s %7s %5s %7s %6s\n",
+                "variant", "seed", "world", "eps", "coll-free", "MSE", "frontMSE", "meanMSE", "cont",
+                "dist m", "c/100m", "intv", "block s", "cover");
+  o << "runs: " << r.runs_used << " of " << r.runs_total << " used";
+  if (!r.skipped.empty()) {
+    o << "; not used (" << r.skipped.size() << "):\n";
+    // One per line, the reason cut to the table's width (results.md has it in full).
+    for (const SkippedRun& s : r.skipped) {
+      std::string l = "  " + s.id + " [" + s.status + "]" + (s.error.empty() ? "" : ": " + s.error);
+      if (l.size() > 118) l = l.substr(0, 115) + "...";
+      o << l << "\n";
+    }
+  } else {
+    o << "\n";
+  }
+  o << line;
+  for (const GroupResult& g : r.groups) row(g);
+  o << std::string(118, '-') << "\n";
+  for (const GroupResult& g : r.variants) row(g);
+  o << "\ntargets:\n";
+  for (const TargetCheck& t : r.targets) {
+    o << "  " << t.variant << " " << t.metric << " " << t.target << ": "
+      << (t.evaluated ? fmt(t.measured, 3) + (t.pass ? " pass" : " FAIL") : "not tested") << "\n";
+  }
+  o << "paper claims:\n";
+  for (const ClaimCheck& c : r.claims) o << "  [" << c.verdict << "] " << c.claim << ": " << c.evidence << "\n";
+  if (!r.training.empty()) {
+    o << "training (loss first 10% -> last 10%):\n";
+    for (const TrainingResult& t : r.training) {
+      o << "  " << t.variant << " seed " << t.seed << " cycle "
+        << (t.cycle == 0 ? std::string("all") : std::to_string(t.cycle)) << ": " << fmt(t.first10_loss, 4)
+        << " -> " << fmt(t.last10_loss, 4) << " (" << t.samples << " samples, " << t.interventions
+        << " interventions)\n";
+    }
+  }
+  return o.str();
+}
+
+}  // namespace bcnav::tools::analysis

@@ -1,0 +1,119 @@
+// The experiment's results: per variant, seed and test world, what the CNN predicted against
+// the laser-derived labels and how the robot drove, beside the baselines and the paper's
+// claims. Computed from the runs in the manifest (their recordings and event logs); written as
+// results.json and results.md in the experiment folder.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "analysis/manifest.hpp"
+#include "analysis/metrics.hpp"
+
+namespace bcnav::tools::analysis {
+
+// A run that contributed nothing: not done in the manifest (pending, failed, interrupted), or
+// done but its files could not be read (status "unreadable", error says which file and why).
+struct SkippedRun {
+  std::string id;
+  std::string status;
+  std::string error;
+};
+
+// One test episode (one test run).
+struct EpisodeResult {
+  std::string run_id;
+  std::string variant;
+  std::uint64_t seed = 0;
+  std::string world;
+  int episode = 0;
+  EpisodeMetrics metrics;
+  std::vector<std::string> damage;  // the recording's damage, if any
+};
+
+// Test episodes aggregated: per (variant, seed, world), and per variant over all seeds and
+// worlds (seed 0, world "all"). Contacts, distance, interventions, blocked time sum over the
+// episodes; MSEs are means over all frames of the episodes (frame-weighted); coverage is the
+// mean over episodes.
+struct GroupResult {
+  std::string variant;
+  std::uint64_t seed = 0;  // 0: all seeds
+  std::string world;       // "all": all test worlds
+  int episodes = 0;
+  int collision_free = 0;  // episodes with 0 contacts
+  double collision_free_fraction = 0;
+  int frames = 0;
+  double mse = 0;
+  double front_mse = 0;
+  double baseline_mean_mse = 0;  // the per-cell-mean predictor (frame-weighted over episodes)
+  std::vector<double> per_cell_mse;
+  int contacts = 0;
+  double distance_m = 0;
+  double contacts_per_100m = 0;  // contacts / distance * 100 (+inf: contacts without distance)
+  int interventions = 0;
+  double duration_s = 0;
+  double blocked_s = 0;
+  double blocked_fraction = 0;  // blocked_s / duration_s
+  double coverage = 0;          // mean over episodes of the covered fraction
+};
+
+// Training, from the train runs' event logs: per (variant, seed, cycle), and cycle 0 = all
+// cycles of that variant and seed. "First/last 10%" are the first and last tenth (at least
+// one sample) of the training rows in run order (worlds in manifest order).
+struct TrainingResult {
+  std::string variant;
+  std::uint64_t seed = 0;
+  int cycle = 0;
+  int runs = 0;
+  std::uint64_t samples = 0;  // training rows
+  double mean_loss = 0;
+  double first10_loss = 0;
+  double last10_loss = 0;
+  int interventions = 0;  // safety-layer take-overs (meaningful in the CNN-driven cycle)
+  int contacts = 0;
+  double distance_m = 0;
+};
+
+// One target of the issue, for one variant, with the measured value.
+struct TargetCheck {
+  std::string variant;
+  std::string metric;     // "contacts_per_100m", "collision_free_fraction", "mse"
+  std::string target;     // e.g. "<= 1"
+  double measured = 0;
+  bool evaluated = false;  // false: no test episode of this variant
+  bool pass = false;
+};
+
+// One of the paper's claims with the evidence measured here.
+struct ClaimCheck {
+  std::string claim;     // as the paper states it
+  std::string evidence;  // the numbers, in words
+  std::string verdict;   // "reproduced" | "not reproduced" | "not tested"
+};
+
+struct Results {
+  std::string protocol;
+  std::string started_utc;
+  std::string bcnav_version, bcnav_revision;
+  int runs_total = 0;
+  int runs_used = 0;
+  std::vector<SkippedRun> skipped;  // every run not used, with why
+  std::vector<EpisodeResult> episodes;
+  std::vector<GroupResult> groups;    // per (variant, seed, world), in manifest order
+  std::vector<GroupResult> variants;  // per variant over all seeds and worlds
+  std::vector<TrainingResult> training;
+  std::vector<TargetCheck> targets;
+  std::vector<ClaimCheck> claims;
+  std::vector<std::string> notes;  // definitions and caveats, printed with the results
+};
+
+// Reads every finished run of `m` (paths relative to `experiment_dir`). Runs that failed or
+// did not finish are listed as such, never silently dropped.
+Results compute_results(const Manifest& m, const std::string& experiment_dir);
+// results.json and results.md into `experiment_dir`.
+void write_results(const Results& r, const std::string& experiment_dir);
+// The table printed at the end of bcnav-experiment (plain text, fits 120 columns).
+std::string format_results_table(const Results& r);
+
+}  // namespace bcnav::tools::analysis

@@ -1,0 +1,355 @@
+// bcnav-experiment: the paper's protocol over processes. Options -> plan (protocol.cpp) ->
+// one run after another (run_executor.cpp), the manifest rewritten after each, results and
+// the report at the end - also after a failure or Ctrl-C, over what finished.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/version.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "analysis/manifest.hpp"
+#include "analysis/results.hpp"
+#include "bcnav_version.hpp"
+#include "experiment/domain.hpp"
+#include "experiment/monitor.hpp"
+#include "experiment/process.hpp"
+#include "experiment/progress.hpp"
+#include "experiment/protocol.hpp"
+#include "experiment/run_executor.hpp"
+#include "hal/common/stop_signal.hpp"
+#include "world/world_loader.hpp"
+
+
+namespace fs = std::filesystem;
+namespace ex = bcnav::tools::experiment;
+namespace an = bcnav::tools::analysis;
+
+namespace {
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return b;
+}
+
+std::string self_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? "." : exe.parent_path().string();
+}
+
+// A world given as a file is made absolute: the children run in the experiment folder.
+std::string resolve_world(const std::string& w) {
+  const bool is_file = w.find('/') != std::string::npos || fs::path(w).has_extension();
+  return is_file ? fs::absolute(w).lexically_normal().string() : w;
+}
+
+int spawn_count(const std::string& world) {
+  try {
+    return static_cast<int>(bcnav::sim::load_world(world).spawns.size());
+  } catch (const std::exception&) {
+    return 0;  // bcnav-sim will refuse it and say why; the run then fails with that message
+  }
+}
+
+void write_config(const ex::Config& c, const std::vector<ex::PlannedRun>& runs,
+                  const std::string& out, const std::string& bin_dir, const std::string& command) {
+  nlohmann::json j;
+  j["command"] = command;
+  j["protocol"] = c.protocol;
+  j["segment_s"] = c.times.segment_s;
+  j["test_episode_s"] = c.times.test_episode_s;
+  j["episodes_per_world"] = c.times.episodes_per_world;
+  j["cycles"] = c.cycles;
+  j["train_worlds"] = c.train_worlds;
+  j["test_worlds"] = c.test_worlds;
+  j["cells"] = c.cells;
+  j["seeds"] = c.seeds;
+  j["infer"] = c.infer;
+  j["policy"] = c.policy;
+  j["baselines"] = c.baselines;
+  j["record"] = c.record ? "all" : "none";
+  j["domain"] = c.domain;
+  j["bin_dir"] = bin_dir;
+  j["cwd_of_runs"] = out;
+  for (const auto& r : runs) {
+    nlohmann::json e;
+    e["id"] = r.entry.id;
+    e["controller_seed"] = r.controller_seed;
+    e["sim_seed"] = r.sim_seed;
+    e["bcnav-record"] = r.record_args;
+    e["bcnav-controller"] = r.controller_args;
+    e["bcnav-sim"] = r.sim_args;
+    if (!r.copy_weights_to.empty()) e["weights_copied_to"] = r.copy_weights_to;
+    j["runs"].push_back(e);
+  }
+  std::ofstream(fs::path(out) / "config.json") << j.dump(2) << "\n";
+}
+
+// Results over what finished; never throws (a results bug must not hide the runs' outcome).
+// The report generator is looked for next to this binary (the same build), not in --bin-dir.
+void results_and_report(const an::Manifest& m, const std::string& out, const std::string& bin) {
+  try {
+    const an::Results r = an::compute_results(m, out);
+    an::write_results(r, out);
+    std::printf("\n%s\n", an::format_results_table(r).c_str());
+    std::printf("results: %s/results.json, %s/results.md\n", out.c_str(), out.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bcnav-experiment: results failed: %s\n", e.what());
+  }
+  const std::string report = bin + "/bcnav-report";
+  if (access(report.c_str(), X_OK) != 0) return;
+  try {
+    const std::string log = out + "/report.log";
+    ex::Child child("bcnav-report", report, {out}, out, log);
+    if (!child.wait_for(std::chrono::minutes(5))) {
+      child.stop(std::chrono::seconds(2));
+      std::fprintf(stderr, "bcnav-experiment: bcnav-report took over 5 min; stopped\n");
+    } else if (child.status() != 0) {
+      std::fprintf(stderr, "bcnav-experiment: bcnav-report failed (%s):\n%s",
+                   child.describe_status().c_str(), child.log_tail().c_str());
+    } else {
+      std::printf("report: %s/report/index.html\n", out.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bcnav-experiment: %s\n", e.what());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bcnav-experiment: the paper's protocol - training cycles in the training worlds "
+               "(laser-driven, then CNN-driven), test episodes in unseen worlds, with laser and "
+               "blind baselines - over bcnav-sim, bcnav-controller and bcnav-record processes"};
+  std::string protocol = "default", domain = "auto", record = "all", out = "out/experiment";
+  std::string bin_dir = self_dir();
+  double segment_s = -1, test_episode_s = -1;
+  int episodes = -1, hang_s = 30;
+  ex::Config c;
+  std::vector<std::string> train_worlds, test_worlds, extra_train, extra_test;
+  bool no_baselines = false, dry_run = false;
+  app.add_option("--protocol", protocol, "paper (T=180 s, 4x180 s tests) | default (30 s, 2x30 s) "
+                                         "| smoke (4 s, 1x5 s)")
+      ->check(CLI::IsMember({"paper", "default", "smoke"}))->capture_default_str();
+  app.add_option("--segment-s", segment_s, "override T: simulated seconds per world and cycle")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--test-episode-s", test_episode_s, "override: simulated seconds per test episode")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--episodes-per-world", episodes, "override: test episodes per test world")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--cells", c.cells, "variants, comma list: b8,b12,b24,g24 (each trained fresh)")
+      ->delimiter(',')->check(CLI::IsMember({"b8", "b12", "b24", "g24", "hd12"}))
+      ->capture_default_str();
+  app.add_option("--seeds", c.seeds, "experiment seeds, comma list")->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--infer", c.infer, "float | int8")->check(CLI::IsMember({"float", "int8"}))
+      ->capture_default_str();
+  app.add_option("--policy", c.policy, "the CNN driver: clearance | paper")
+      ->check(CLI::IsMember({"clearance", "paper"}))->capture_default_str();
+  app.add_option("--train-worlds", train_worlds,
+                 "replace the training worlds: comma list of built-in names or .yaml files")
+      ->delimiter(',');
+  app.add_option("--test-worlds", test_worlds,
+                 "replace the test worlds: comma list of built-in names or .yaml files")
+      ->delimiter(',');
+  app.add_option("--add-train-worlds", extra_train, "append training worlds (names or files)")
+      ->delimiter(',');
+  app.add_option("--add-test-worlds", extra_test, "append test worlds (names or files)")
+      ->delimiter(',');
+  app.add_option("--out", out, "experiment folder")->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain: N, or auto (first free in 30..99, lock file)")
+      ->capture_default_str();
+  app.add_flag("--no-baselines", no_baselines, "skip the laser and blind baselines");
+  app.add_option("--record", record, "all | none: an MCAP recording of each run")
+      ->check(CLI::IsMember({"all", "none"}))->capture_default_str();
+  app.add_option("--bin-dir", bin_dir, "where bcnav-sim, bcnav-controller, bcnav-record are")
+      ->capture_default_str();
+  app.add_option("--hang-s", hang_s, "wall seconds without simulated progress that count as a hang")
+      ->check(CLI::Range(2, 3600))->capture_default_str();
+  app.add_flag("--dry-run", dry_run, "print the runs and their command lines, start nothing");
+  CLI11_PARSE(app, argc, argv);
+
+  std::string command;
+  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+
+  c.protocol = protocol;
+  c.times = ex::protocol_times(protocol);
+  const bool custom = segment_s > 0 || test_episode_s > 0 || episodes > 0 ||
+                      !train_worlds.empty() || !test_worlds.empty() || !extra_train.empty() ||
+                      !extra_test.empty();
+  if (segment_s > 0) c.times.segment_s = segment_s;
+  if (test_episode_s > 0) c.times.test_episode_s = test_episode_s;
+  if (episodes > 0) c.times.episodes_per_world = episodes;
+  if (custom) c.protocol = "custom";
+  if (!train_worlds.empty()) c.train_worlds = train_worlds;
+  if (!test_worlds.empty()) c.test_worlds = test_worlds;
+  c.train_worlds.insert(c.train_worlds.end(), extra_train.begin(), extra_train.end());
+  c.test_worlds.insert(c.test_worlds.end(), extra_test.begin(), extra_test.end());
+  for (auto& w : c.train_worlds) w = resolve_world(w);
+  for (auto& w : c.test_worlds) w = resolve_world(w);
+  c.baselines = !no_baselines;
+  c.record = record == "all";
+  if (std::set<std::uint64_t>(c.seeds.begin(), c.seeds.end()).size() != c.seeds.size() ||
+      std::set<std::string>(c.cells.begin(), c.cells.end()).size() != c.cells.size()) {
+    std::fprintf(stderr, "bcnav-experiment: --cells and --seeds must not repeat an entry\n");
+    return 2;
+  }
+  try {
+    if (domain == "auto") {
+      c.domain = ex::claim_free_domain();
+    } else {
+      std::size_t used = 0;
+      c.domain = std::stoi(domain, &used);
+      if (used != domain.size() || c.domain < 0 || c.domain > 232) throw std::invalid_argument("");
+    }
+  } catch (const std::invalid_argument&) {
+    std::fprintf(stderr, "bcnav-experiment: --domain must be auto or 0..232, got '%s'\n",
+                 domain.c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bcnav-experiment: %s\n", e.what());
+    return 1;
+  }
+
+  const std::string out_dir = fs::absolute(out).lexically_normal().string();
+  std::vector<ex::PlannedRun> runs;
+  try {
+    runs = ex::plan_runs(c, spawn_count);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bcnav-experiment: %s\n", e.what());
+    return 2;
+  }
+  if (dry_run) {
+    for (const auto& r : runs) {
+      std::printf("%s  world %s spawn %d  %.0f s\n", r.entry.id.c_str(), r.entry.world_path.c_str(),
+                  r.entry.spawn, r.entry.duration_s);
+    }
+    std::printf("%zu runs on domain %d\n", runs.size(), c.domain);
+    return 0;
+  }
+  for (const char* p : {"bcnav-sim", "bcnav-controller", "bcnav-record"}) {
+    if (std::string(p) == "bcnav-record" && !c.record) continue;
+    if (access((bin_dir + "/" + p).c_str(), X_OK) != 0) {
+      std::fprintf(stderr, "bcnav-experiment: %s/%s not found (build it, or --bin-dir)\n",
+                   bin_dir.c_str(), p);
+      return 1;
+    }
+  }
+  fs::create_directories(out_dir);
+
+  an::Manifest m;
+  m.protocol = c.protocol;
+  m.segment_s = c.times.segment_s;
+  m.cycles = c.cycles;
+  m.test_episode_s = c.times.test_episode_s;
+  m.test_episodes_per_world = c.times.episodes_per_world;
+  m.train_worlds = c.train_worlds;
+  m.test_worlds = c.test_worlds;
+  m.variants = c.cells;
+  m.seeds = c.seeds;
+  m.infer = c.infer;
+  m.policy = c.policy;
+  m.domain = c.domain;
+  m.command = command;
+  m.started_utc = utc_now();
+  m.bcnav_version = bcnav::kVersion;
+  m.bcnav_revision = bcnav::kRevision;
+  m.fastdds_version = bcnav::kFastDdsVersion;
+  m.opencv_version = CV_VERSION;
+  m.simbody_version = BCNAV_SIMBODY_VERSION;
+  double total_sim = 0;
+  for (const auto& r : runs) {
+    m.runs.push_back(r.entry);
+    total_sim += r.entry.duration_s;
+  }
+  const std::string manifest_path = out_dir + "/experiment.json";
+  an::write_manifest(m, manifest_path);
+  write_config(c, runs, out_dir, bin_dir, command);
+
+  std::printf("bcnav-experiment: %zu runs, %.0f simulated s, domain %d, protocol %s, out %s\n",
+              runs.size(), total_sim, c.domain, c.protocol.c_str(), out_dir.c_str());
+  std::fflush(stdout);
+
+  bcnav::hal::install_stop_signals();
+  int exit_code = 0;
+  {
+    ex::Monitor monitor(c.domain);
+    ex::Progress progress(total_sim, static_cast<int>(runs.size()));
+    ex::ExecutorOptions eo;
+    eo.bin_dir = bin_dir;
+    eo.out_dir = out_dir;
+    eo.hang_after = std::chrono::seconds(hang_s);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const ex::PlannedRun& run = runs[i];
+      an::RunEntry& e = m.runs[i];
+      if (bcnav::hal::stop_requested()) {  // Ctrl-C between two runs
+        e.status = "interrupted";
+        e.error = "interrupted (signal " + std::to_string(bcnav::hal::stop_signal()) +
+                  ") before it started";
+        an::write_manifest(m, manifest_path);
+        std::fprintf(stderr, "bcnav-experiment: %s: %s\n", e.id.c_str(), e.error.c_str());
+        exit_code = 130;
+        break;
+      }
+      progress.start_run(run, static_cast<int>(i));
+      const ex::RunResult r = ex::execute_run(
+          run, eo, monitor, [&](const ex::MonitorSnapshot& s) { progress.update(s); });
+      progress.clear();
+      e.wall_s = r.wall_s;
+      if (r.outcome == ex::RunOutcome::kDone && !run.copy_weights_to.empty()) {
+        std::error_code ec;
+        const fs::path to = fs::path(out_dir) / run.copy_weights_to;
+        fs::create_directories(to.parent_path(), ec);
+        fs::copy_file(fs::path(out_dir) / e.weights_out, to, fs::copy_options::overwrite_existing,
+                      ec);
+        if (ec) {
+          e.status = "failed";
+          e.error = "cannot copy the weights " + e.weights_out + " to " + run.copy_weights_to +
+                    ": " + ec.message();
+          std::fprintf(stderr, "bcnav-experiment: %s\n", e.error.c_str());
+          an::write_manifest(m, manifest_path);
+          exit_code = 1;
+          break;
+        }
+      }
+      if (r.outcome == ex::RunOutcome::kDone) {
+        e.status = "done";
+        progress.end_run(e.duration_s);
+        an::write_manifest(m, manifest_path);
+        continue;
+      }
+      e.status = r.outcome == ex::RunOutcome::kFailed ? "failed" : "interrupted";
+      e.error = r.error;
+      an::write_manifest(m, manifest_path);
+      if (r.outcome == ex::RunOutcome::kFailed) {
+        std::fprintf(stderr, "bcnav-experiment: run %zu/%zu failed: %s\n%s", i + 1, runs.size(),
+                     r.error.c_str(), r.detail.c_str());
+        exit_code = 1;
+      } else {
+        std::fprintf(stderr, "bcnav-experiment: %s; children stopped\n", r.error.c_str());
+        exit_code = 130;
+      }
+      break;
+    }
+    progress.clear();
+    const double wall = progress.wall_s();
+    std::printf("bcnav-experiment: %.0f simulated s in %.1f wall s (x%.2f real time)\n",
+                progress.sim_done_s(), wall, wall > 0 ? progress.sim_done_s() / wall : 0.0);
+  }
+  results_and_report(m, out_dir, self_dir());
+  std::printf("manifest: %s\n", manifest_path.c_str());
+  return exit_code;
+}

@@ -1,0 +1,74 @@
+// The experiment's plan: from the resolved options, the ordered list of runs (training
+// segments and test episodes) with every file and every command-line argument each run needs.
+// Pure: no process is started and no file is touched here, so the plan is unit-testable and
+// `--dry-run` can print it.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/manifest.hpp"
+
+namespace bcnav::tools::experiment {
+
+// The numbers that name a protocol in the paper's terms.
+struct ProtocolTimes {
+  double segment_s = 30;        // T: simulated seconds per training world and cycle
+  double test_episode_s = 30;   // simulated seconds per test episode
+  int episodes_per_world = 2;   // test episodes in each test world
+};
+
+// paper: T = 180 s, 4 episodes of 180 s; default: 30 s, 2 of 30 s; smoke: 4 s, 1 of 5 s.
+// Throws std::invalid_argument for any other name.
+ProtocolTimes protocol_times(const std::string& name);
+
+inline const std::vector<std::string>& default_train_worlds() {
+  static const std::vector<std::string> w{"train_open_square", "train_corridors", "train_pillars",
+                                          "train_l_shape", "train_partitions"};
+  return w;
+}
+inline const std::vector<std::string>& default_test_worlds() {
+  static const std::vector<std::string> w{"test_boxes_room", "test_maze", "test_u_shape"};
+  return w;
+}
+
+struct Config {
+  std::string protocol = "default";  // or "custom" once a time or a world list is overridden
+  ProtocolTimes times;
+  int cycles = 3;  // 1..cycles-1 laser-driven, the last CNN-driven
+  std::vector<std::string> train_worlds = default_train_worlds();
+  std::vector<std::string> test_worlds = default_test_worlds();
+  std::vector<std::string> cells{"b8"};  // one variant each
+  std::vector<std::uint64_t> seeds{1};
+  std::string infer = "float";
+  std::string policy = "clearance";  // the CNN driver
+  bool baselines = true;             // "laser" and "blind" variants, test episodes only
+  bool record = true;                // bcnav-record per run
+  int domain = 0;
+};
+
+// A world's name as the results show it: the built-in name, or a file's stem.
+std::string world_name(const std::string& name_or_path);
+
+struct PlannedRun {
+  analysis::RunEntry entry;  // status "pending"; paths relative to the experiment folder
+  std::vector<std::string> controller_args;  // without the program
+  std::vector<std::string> sim_args;
+  std::vector<std::string> record_args;      // empty with record = false
+  // After this run, its weights_out is copied here (relative): the end of a training cycle.
+  std::string copy_weights_to;
+  int run_index = 0;  // among its variant and seed, from 0
+  std::uint64_t controller_seed = 0, sim_seed = 0;
+};
+
+// `spawn_count(world)` gives a world's number of spawn poses (0 when it cannot be loaded: the
+// plan then uses the episode index and lets bcnav-sim refuse the world).
+std::vector<PlannedRun> plan_runs(const Config& c,
+                                  const std::function<int(const std::string&)>& spawn_count);
+
+// Relative path of a variant's weights after training cycle `cycle`.
+std::string weights_after_cycle(const std::string& variant, std::uint64_t seed, int cycle);
+
+}  // namespace bcnav::tools::experiment

@@ -1,0 +1,199 @@
+#include "experiment/run_executor.hpp"
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "experiment/process.hpp"
+#include "hal/common/stop_signal.hpp"
+
+namespace bcnav::tools::experiment {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string command_line(const std::string& program, const std::vector<std::string>& args) {
+  std::string s = program;
+  for (const auto& a : args) s += " " + a;
+  return s;
+}
+
+struct Watch {
+  const PlannedRun& run;
+  const ExecutorOptions& o;
+  std::vector<std::unique_ptr<Child>> children;  // recorder, controller, sim (as started)
+  RunResult result;
+
+  std::string where() const {
+    return "run " + run.entry.id + " (world " + run.entry.world_path + ")";
+  }
+  void fail(const Child& c, const std::string& what) {
+    result.outcome = RunOutcome::kFailed;
+    result.error = c.name() + " (pid " + std::to_string(c.pid()) + ") " + what + " in " + where();
+    result.detail = "last lines of " + c.log_path() + ":\n" + c.log_tail();
+  }
+  void interrupted(const std::string& when) {
+    result.outcome = RunOutcome::kInterrupted;
+    result.error = "interrupted (signal " + std::to_string(hal::stop_signal()) + ") " + when +
+                   " in " + where();
+  }
+  // SIGINT lets the recorder close its file and the controller save its weights; what does not
+  // exit within the grace is killed.
+  void stop_all() {
+    for (auto it = children.rbegin(); it != children.rend(); ++it) (*it)->signal(SIGINT);
+    for (auto it = children.rbegin(); it != children.rend(); ++it)
+      if (!(*it)->wait_for(o.stop_grace)) (*it)->stop(0ms);  // SIGKILL, reaped
+  }
+  Child& start(const std::string& name, const std::vector<std::string>& args) {
+    const std::string program = o.bin_dir + "/" + name;
+    const std::string log = (fs::path(o.out_dir) / run.entry.dir / (name + ".log")).string();
+    children.push_back(std::make_unique<Child>(name, program, args, o.out_dir, log));
+    return *children.back();
+  }
+  // A child that ended on its own: fine when 0, a failure otherwise.
+  bool check_exit(const Child& c) {
+    if (!c.exited() || c.status() == 0) return true;
+    fail(c, "failed (" + c.describe_status() + ")");
+    return false;
+  }
+};
+
+}  // namespace
+
+RunResult execute_run(const PlannedRun& run, const ExecutorOptions& o, Monitor& monitor,
+                      const RunTicker& ticker) {
+  const auto t0 = Clock::now();
+  Watch w{run, o, {}, {}};
+  const fs::path dir = fs::path(o.out_dir) / run.entry.dir;
+  fs::create_directories(dir);
+  {
+    std::ofstream cmds(dir / "commands.txt");
+    cmds << "# run in " << fs::absolute(o.out_dir).string() << ", in this order\n";
+    if (!run.record_args.empty()) cmds << command_line("bcnav-record", run.record_args) << "\n";
+    cmds << command_line("bcnav-controller", run.controller_args) << "\n";
+    cmds << command_line("bcnav-sim", run.sim_args) << "\n";
+  }
+  monitor.reset();
+  auto finish = [&]() {
+    w.stop_all();
+    w.result.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return w.result;
+  };
+
+  try {
+    Child* rec = run.record_args.empty() ? nullptr : &w.start("bcnav-record", run.record_args);
+    Child& ctl = w.start("bcnav-controller", run.controller_args);
+
+    // The recorder must have seen the controller's topics before the simulation starts, or
+    // their first samples would be missing from the file.
+    if (rec != nullptr) {
+      const auto deadline = Clock::now() + o.recorder_ready_within;
+      for (;;) {
+        const std::string text = read_all(rec->log_path());
+        if (text.find("recording bcnav/drive") != std::string::npos &&
+            text.find("recording bcnav/activations") != std::string::npos &&
+            text.find("recording bcnav/status") != std::string::npos)
+          break;
+        if (hal::stop_requested()) {
+          w.interrupted("while waiting for the recorder");
+          return finish();
+        }
+        for (Child* c : {rec, &ctl}) {
+          if (c->poll()) {
+            if (!w.check_exit(*c)) return finish();
+            w.fail(*c, "exited early (" + c->describe_status() + ")");
+            return finish();
+          }
+        }
+        if (Clock::now() > deadline) {
+          w.fail(*rec, "did not see the controller's topics within " +
+                           std::to_string(o.recorder_ready_within.count()) + " s");
+          return finish();
+        }
+        std::this_thread::sleep_for(50ms);
+      }
+    }
+    Child& sim = w.start("bcnav-sim", run.sim_args);
+    const auto sim_started = Clock::now();
+    std::optional<Clock::time_point> first_exit;
+
+    for (;;) {
+      std::this_thread::sleep_for(100ms);
+      const MonitorSnapshot s = monitor.snapshot();
+      if (ticker) ticker(s);
+      if (hal::stop_requested()) {
+        w.interrupted("at " + std::to_string(static_cast<double>(s.sim_time_ns) * 1e-9) +
+                      " s simulated");
+        return finish();
+      }
+      const bool sim_done = sim.poll(), ctl_done = ctl.poll();
+      if (!w.check_exit(sim) || !w.check_exit(ctl)) return finish();
+      if (rec != nullptr && rec->poll()) {
+        w.fail(*rec, "exited before the run ended (" + rec->describe_status() + ")");
+        return finish();
+      }
+      if (sim_done && ctl_done) break;
+      const auto now = Clock::now();
+      // One ended cleanly, the other should follow within moments (same duration).
+      if (sim_done || ctl_done) {
+        if (!first_exit) first_exit = now;
+        if (now - *first_exit > o.hang_after) {
+          Child& other = sim_done ? ctl : sim;
+          w.fail(other, "did not exit within " + std::to_string(o.hang_after.count()) +
+                            " s of its peer");
+          return finish();
+        }
+        continue;
+      }
+      if (!s.any_tick) {
+        if (now - sim_started > o.first_tick_within) {
+          w.fail(sim, "sent no tick within " + std::to_string(o.first_tick_within.count()) + " s");
+          return finish();
+        }
+        continue;
+      }
+      if (now - s.last_progress > o.hang_after) {
+        const std::string stuck = " for " + std::to_string(o.hang_after.count()) + " s at tick " +
+                                  std::to_string(s.last_tick);
+        // Lockstep: the simulation waits for the answer to its tick; the controller waits for
+        // the next tick. Whoever owes the other a message is the one that hangs.
+        if (!s.any_answer || s.last_answered < s.last_tick)
+          w.fail(ctl, "hangs: no answer to the simulation's tick" + stuck);
+        else
+          w.fail(sim, "hangs: tick answered but no new tick" + stuck);
+        return finish();
+      }
+    }
+
+    if (rec != nullptr) {
+      // A moment for the last samples to reach the recorder, then it closes the file.
+      std::this_thread::sleep_for(300ms);
+      rec->signal(SIGINT);
+      if (!rec->wait_for(o.recorder_stop_within)) {
+        w.fail(*rec, "did not exit within " + std::to_string(o.recorder_stop_within.count()) +
+                         " s of SIGINT");
+        return finish();
+      }
+      if (!w.check_exit(*rec)) return finish();
+    }
+  } catch (const std::exception& e) {
+    w.result.outcome = RunOutcome::kFailed;
+    w.result.error = std::string(e.what()) + " in " + w.where();
+    return finish();
+  }
+  return finish();
+}
+
+}  // namespace bcnav::tools::experiment
