@@ -306,6 +306,12 @@ void DdsBoard::Impl::send_loop() {
     if (stopping.load(std::memory_order_acquire)) break;
     send_pending();
   }
+  // The control thread's last command may have been handed over just before the stop: send it,
+  // and give the reliable drive topic a moment to deliver it before the writer goes. Without
+  // this a lockstep simulation whose last tick was answered at exit waited for that answer for
+  // ever (seen in bcnav-experiment: sim and controller with the same --duration).
+  send_pending();
+  wire->drive.raw().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
 }
 
 DdsBoard::DdsBoard(const DdsBoardOptions& options) : impl_(std::make_unique<Impl>(options)) {

@@ -332,6 +332,7 @@ void SimNode::run_lockstep(const std::atomic<bool>& stop) {
         }
       }
       cmd = command_;
+      if (answered_) peer_seen = true;  // so a controller gone later is "lost", not "not yet"
     }
     if (stop) break;
     if (cmd.stop) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -69,12 +70,16 @@ bool is_png(const fs::path& p) {
 }  // namespace
 
 TEST(Experiment, SmokeProtocolRunsEveryRunAndWritesResults) {
+  // Two jobs side by side, each on a domain of its own.
   const int domain = bcnav::test::test_domain(11);
+  const int second = bcnav::test::test_domain(12);
   const std::string out = temp_path("experiment_smoke");
   fs::remove_all(out);
   const std::string log = temp_path("experiment_smoke.log");
   ChildProcess exp("bcnav-experiment",
-                   {"--protocol", "smoke", "--out", out, "--domain", std::to_string(domain)}, log);
+                   {"--protocol", "smoke", "--out", out, "--jobs", "2", "--domain",
+                    std::to_string(domain) + "," + std::to_string(second)},
+                   log);
   const auto rc = exp.wait(540s);
   ASSERT_TRUE(rc.has_value()) << "still running after 540 s\n" << read_file(log);
   ASSERT_EQ(*rc, 0) << read_file(log);
@@ -116,6 +121,19 @@ TEST(Experiment, SmokeProtocolRunsEveryRunAndWritesResults) {
     for (const char* f : {"bcnav-sim.log", "bcnav-controller.log", "bcnav-record.log",
                           "commands.txt"})
       EXPECT_TRUE(fs::exists(out + "/" + r["dir"].get<std::string>() + "/" + f)) << id << " " << f;
+    // Ran on one of the two jobs' domains, all three processes on the same one.
+    const std::string cmds = read_file(out + "/" + r["dir"].get<std::string>() + "/commands.txt");
+    const std::string on_first = "--domain " + std::to_string(domain);
+    const std::string on_second = "--domain " + std::to_string(second);
+    auto count = [&](const std::string& needle) {  // as a whole argument
+      int n = 0;
+      for (auto p = cmds.find(needle); p != std::string::npos; p = cmds.find(needle, p + 1)) {
+        const char next = p + needle.size() < cmds.size() ? cmds[p + needle.size()] : '\n';
+        n += next == ' ' || next == '\n';
+      }
+      return n;
+    };
+    EXPECT_TRUE(count(on_first) == 3 || count(on_second) == 3) << id << "\n" << cmds;
   }
   EXPECT_EQ(train, 15);    // 5 worlds x 3 cycles
   EXPECT_EQ(test, 3);      // 3 test worlds x 1 episode
@@ -151,7 +169,18 @@ TEST(Experiment, SmokeProtocolRunsEveryRunAndWritesResults) {
       EXPECT_TRUE(is_png(e.path())) << e.path();
     }
     EXPECT_GT(pngs, 0);
+    // Every figure the page shows is there.
+    const std::string html = read_file(out + "/report/index.html");
+    const std::regex img(R"re(<img src="([^"]+)")re");
+    int shown = 0;
+    for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator();
+         ++it, ++shown) {
+      EXPECT_TRUE(is_png(fs::path(out) / "report" / (*it)[1].str())) << (*it)[1].str();
+    }
+    EXPECT_GE(shown, 5) << html.substr(0, 2000);
   }
+  // The table ends the terminal output.
+  EXPECT_NE(output.find("variant seed world"), std::string::npos) << output;
 }
 
 TEST(Experiment, AFailingChildIsNamedAndEarlierRunsAreKept) {
@@ -164,7 +193,8 @@ TEST(Experiment, AFailingChildIsNamedAndEarlierRunsAreKept) {
   const std::string log = temp_path("experiment_fail.log");
   ChildProcess exp("bcnav-experiment",
                    {"--protocol", "smoke", "--no-baselines", "--train-worlds",
-                    "train_open_square," + bad, "--out", out, "--domain", std::to_string(domain)},
+                    "train_open_square," + bad, "--out", out, "--jobs", "1", "--domain",
+                    std::to_string(domain)},
                    log);
   const auto rc = exp.wait(300s);
   ASSERT_TRUE(rc.has_value()) << read_file(log);
@@ -190,7 +220,7 @@ TEST(Experiment, CtrlCStopsTheChildrenAndExits130) {
   const std::string log = temp_path("experiment_sigint.log");
   ChildProcess exp("bcnav-experiment",
                    {"--protocol", "smoke", "--segment-s", "120", "--no-baselines", "--out", out,
-                    "--domain", std::to_string(domain)},
+                    "--jobs", "1", "--domain", std::to_string(domain)},
                    log);
   // Wait until the first run's simulation is up, then give it some simulated time.
   const std::string sim_log = out + "/b8/seed1/train/c1-train_open_square/bcnav-sim.log";

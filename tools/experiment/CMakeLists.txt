@@ -14,6 +14,7 @@ add_executable(bcnav-experiment
   process.cpp       # a child: posix_spawn in its own process group, log, signals
   monitor.cpp       # the experiment's DDS reader of clock, drive and status
   run_executor.cpp  # one run: start order, supervision, stop
+  scheduler.cpp     # the runs on --jobs side by side, dependencies first
   progress.cpp)     # the progress line
 target_link_libraries(bcnav-experiment PRIVATE bcnav_experiment_plan bcnav_analysis bcnav_wire
                       bcnav_hal bcnav_sim_world bcnav_version opencv_core CLI11::CLI11

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -13,7 +14,9 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core/version.hpp>
 #include <set>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "analysis/manifest.hpp"
@@ -25,6 +28,7 @@
 #include "experiment/progress.hpp"
 #include "experiment/protocol.hpp"
 #include "experiment/run_executor.hpp"
+#include "experiment/scheduler.hpp"
 #include "hal/common/stop_signal.hpp"
 #include "world/world_loader.hpp"
 
@@ -65,7 +69,8 @@ int spawn_count(const std::string& world) {
 }
 
 void write_config(const ex::Config& c, const std::vector<ex::PlannedRun>& runs,
-                  const std::string& out, const std::string& bin_dir, const std::string& command) {
+                  const std::vector<int>& domains, const std::string& out,
+                  const std::string& bin_dir, const std::string& command) {
   nlohmann::json j;
   j["command"] = command;
   j["protocol"] = c.protocol;
@@ -81,7 +86,9 @@ void write_config(const ex::Config& c, const std::vector<ex::PlannedRun>& runs,
   j["policy"] = c.policy;
   j["baselines"] = c.baselines;
   j["record"] = c.record ? "all" : "none";
-  j["domain"] = c.domain;
+  // The runs' command lines below name the first; a run on another job goes on that job's
+  // domain instead (its folder's commands.txt has the lines as run).
+  j["domains"] = domains;
   j["bin_dir"] = bin_dir;
   j["cwd_of_runs"] = out;
   for (const auto& r : runs) {
@@ -138,6 +145,8 @@ int main(int argc, char** argv) {
   std::string bin_dir = self_dir();
   double segment_s = -1, test_episode_s = -1;
   int episodes = -1, hang_s = 30;
+  // One job per core: a lockstep run keeps about one core busy (measured in docs/experiment.md).
+  int jobs = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
   ex::Config c;
   std::vector<std::string> train_worlds, test_worlds, extra_train, extra_test;
   bool no_baselines = false, dry_run = false;
@@ -170,7 +179,9 @@ int main(int argc, char** argv) {
   app.add_option("--add-test-worlds", extra_test, "append test worlds (names or files)")
       ->delimiter(',');
   app.add_option("--out", out, "experiment folder")->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain: N, or auto (first free in 30..99, lock file)")
+  app.add_option("--domain", domain,
+                 "DDS domains: auto (one per job, the first free in 30..99, lock files), N (N, "
+                 "N+1, ... for the jobs) or N,M,...")
       ->capture_default_str();
   app.add_flag("--no-baselines", no_baselines, "skip the laser and blind baselines");
   app.add_option("--record", record, "all | none: an MCAP recording of each run")
@@ -179,6 +190,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--hang-s", hang_s, "wall seconds without simulated progress that count as a hang")
       ->check(CLI::Range(2, 3600))->capture_default_str();
+  app.add_option("--jobs", jobs,
+                 "runs side by side, each job on a DDS domain of its own (a lockstep run keeps "
+                 "about one core busy)")
+      ->check(CLI::Range(1, 16))->capture_default_str();
   app.add_flag("--dry-run", dry_run, "print the runs and their command lines, start nothing");
   CLI11_PARSE(app, argc, argv);
 
@@ -207,16 +222,29 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bcnav-experiment: --cells and --seeds must not repeat an entry\n");
     return 2;
   }
+  // One domain per job: claimed ones with auto, else N, N+1, ...
+  std::vector<int> domains;
   try {
     if (domain == "auto") {
-      c.domain = ex::claim_free_domain();
+      for (int j = 0; j < jobs; ++j) domains.push_back(ex::claim_free_domain());
     } else {
-      std::size_t used = 0;
-      c.domain = std::stoi(domain, &used);
-      if (used != domain.size() || c.domain < 0 || c.domain > 232) throw std::invalid_argument("");
+      // N[,M...]: the jobs' domains; the ones not given follow the last one given.
+      std::stringstream list(domain);
+      for (std::string item; std::getline(list, item, ',');) {
+        std::size_t used = 0;
+        const int d = std::stoi(item, &used);
+        if (used != item.size() || d < 0 || d > 232) throw std::invalid_argument("");
+        domains.push_back(d);
+      }
+      if (domains.empty()) throw std::invalid_argument("");
+      while (static_cast<int>(domains.size()) < jobs) domains.push_back(domains.back() + 1);
+      if (domains.back() > 232) throw std::invalid_argument("");
+      jobs = static_cast<int>(domains.size());
     }
+    c.domain = domains.front();
   } catch (const std::invalid_argument&) {
-    std::fprintf(stderr, "bcnav-experiment: --domain must be auto or 0..232, got '%s'\n",
+    std::fprintf(stderr, "bcnav-experiment: --domain must be auto or domains in 0..232 (N or N,M,...), got "
+                 "'%s'\n",
                  domain.c_str());
     return 2;
   } catch (const std::exception& e) {
@@ -277,73 +305,25 @@ int main(int argc, char** argv) {
   }
   const std::string manifest_path = out_dir + "/experiment.json";
   an::write_manifest(m, manifest_path);
-  write_config(c, runs, out_dir, bin_dir, command);
+  write_config(c, runs, domains, out_dir, bin_dir, command);
 
-  std::printf("bcnav-experiment: %zu runs, %.0f simulated s, domain %d, protocol %s, out %s\n",
-              runs.size(), total_sim, c.domain, c.protocol.c_str(), out_dir.c_str());
+  std::string domain_list;
+  for (int d : domains) domain_list += (domain_list.empty() ? "" : ",") + std::to_string(d);
+  std::printf("bcnav-experiment: %zu runs, %.0f simulated s, %zu job(s) on domain %s, protocol %s, "
+              "out %s\n",
+              runs.size(), total_sim, domains.size(), domain_list.c_str(), c.protocol.c_str(),
+              out_dir.c_str());
   std::fflush(stdout);
 
   bcnav::hal::install_stop_signals();
   int exit_code = 0;
   {
-    ex::Monitor monitor(c.domain);
-    ex::Progress progress(total_sim, static_cast<int>(runs.size()));
+    ex::Progress progress(total_sim, static_cast<int>(runs.size()), static_cast<int>(domains.size()));
     ex::ExecutorOptions eo;
     eo.bin_dir = bin_dir;
     eo.out_dir = out_dir;
     eo.hang_after = std::chrono::seconds(hang_s);
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const ex::PlannedRun& run = runs[i];
-      an::RunEntry& e = m.runs[i];
-      if (bcnav::hal::stop_requested()) {  // Ctrl-C between two runs
-        e.status = "interrupted";
-        e.error = "interrupted (signal " + std::to_string(bcnav::hal::stop_signal()) +
-                  ") before it started";
-        an::write_manifest(m, manifest_path);
-        std::fprintf(stderr, "bcnav-experiment: %s: %s\n", e.id.c_str(), e.error.c_str());
-        exit_code = 130;
-        break;
-      }
-      progress.start_run(run, static_cast<int>(i));
-      const ex::RunResult r = ex::execute_run(
-          run, eo, monitor, [&](const ex::MonitorSnapshot& s) { progress.update(s); });
-      progress.clear();
-      e.wall_s = r.wall_s;
-      if (r.outcome == ex::RunOutcome::kDone && !run.copy_weights_to.empty()) {
-        std::error_code ec;
-        const fs::path to = fs::path(out_dir) / run.copy_weights_to;
-        fs::create_directories(to.parent_path(), ec);
-        fs::copy_file(fs::path(out_dir) / e.weights_out, to, fs::copy_options::overwrite_existing,
-                      ec);
-        if (ec) {
-          e.status = "failed";
-          e.error = "cannot copy the weights " + e.weights_out + " to " + run.copy_weights_to +
-                    ": " + ec.message();
-          std::fprintf(stderr, "bcnav-experiment: %s\n", e.error.c_str());
-          an::write_manifest(m, manifest_path);
-          exit_code = 1;
-          break;
-        }
-      }
-      if (r.outcome == ex::RunOutcome::kDone) {
-        e.status = "done";
-        progress.end_run(e.duration_s);
-        an::write_manifest(m, manifest_path);
-        continue;
-      }
-      e.status = r.outcome == ex::RunOutcome::kFailed ? "failed" : "interrupted";
-      e.error = r.error;
-      an::write_manifest(m, manifest_path);
-      if (r.outcome == ex::RunOutcome::kFailed) {
-        std::fprintf(stderr, "bcnav-experiment: run %zu/%zu failed: %s\n%s", i + 1, runs.size(),
-                     r.error.c_str(), r.detail.c_str());
-        exit_code = 1;
-      } else {
-        std::fprintf(stderr, "bcnav-experiment: %s; children stopped\n", r.error.c_str());
-        exit_code = 130;
-      }
-      break;
-    }
+    exit_code = ex::run_plan(runs, m, manifest_path, eo, domains, progress);
     progress.clear();
     const double wall = progress.wall_s();
     std::printf("bcnav-experiment: %.0f simulated s in %.1f wall s (x%.2f real time)\n",

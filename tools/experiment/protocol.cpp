@@ -104,12 +104,13 @@ std::vector<PlannedRun> plan_runs(const Config& c,
     const int n = spawn_count(world);
     return n > 0 ? i % n : i;
   };
-  auto add_tests = [&](const Common& k, int& index, const std::string& weights) {
+  auto add_tests = [&](const Common& k, int& index, const std::string& weights, int after) {
     for (std::size_t w = 0; w < c.test_worlds.size(); ++w) {
       for (int ep = 0; ep < c.times.episodes_per_world; ++ep) {
         PlannedRun r = make_run(k, "test", 0, c.test_worlds[w], spawn_for(c.test_worlds[w], ep),
                                 ep, c.times.test_episode_s, index++,
                                 10000 + static_cast<int>(w) * 100 + ep);
+        r.depends_on = after;
         if (!weights.empty()) {
           r.entry.weights_in = weights;
           r.controller_args.insert(r.controller_args.end(), {"--weights", weights});
@@ -124,6 +125,7 @@ std::vector<PlannedRun> plan_runs(const Config& c,
       const Common k{c, cells, cells, c.policy, seed};
       int index = 0;
       std::string previous;  // the weights the next training run loads
+      int previous_run = -1;  // and the run that saves them
       for (int cycle = 1; cycle <= c.cycles; ++cycle) {
         for (std::size_t w = 0; w < c.train_worlds.size(); ++w) {
           const std::string& world = c.train_worlds[w];
@@ -141,12 +143,14 @@ std::vector<PlannedRun> plan_runs(const Config& c,
           r.controller_args.insert(r.controller_args.end(),
                                    {"--save-weights", r.entry.weights_out, "--score-untrained"});
           previous = r.entry.weights_out;
+          r.depends_on = previous_run;
+          previous_run = static_cast<int>(runs.size());
           if (w + 1 == c.train_worlds.size())
             r.copy_weights_to = weights_after_cycle(cells, seed, cycle);
           runs.push_back(std::move(r));
         }
       }
-      add_tests(k, index, weights_after_cycle(cells, seed, c.cycles));
+      add_tests(k, index, weights_after_cycle(cells, seed, c.cycles), previous_run);
     }
   }
   if (c.baselines) {
@@ -156,11 +160,21 @@ std::vector<PlannedRun> plan_runs(const Config& c,
       for (const auto seed : c.seeds) {
         const Common k{c, policy, "b8", policy, seed};
         int index = 0;
-        add_tests(k, index, "");
+        add_tests(k, index, "", -1);
       }
     }
   }
   return runs;
+}
+
+PlannedRun on_domain(PlannedRun run, int domain) {
+  const std::string d = std::to_string(domain);
+  for (auto* args : {&run.controller_args, &run.sim_args, &run.record_args}) {
+    for (std::size_t i = 0; i + 1 < args->size(); ++i) {
+      if ((*args)[i] == "--domain") (*args)[i + 1] = d;
+    }
+  }
+  return run;
 }
 
 }  // namespace bcnav::tools::experiment

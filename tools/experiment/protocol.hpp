@@ -60,6 +60,10 @@ struct PlannedRun {
   // After this run, its weights_out is copied here (relative): the end of a training cycle.
   std::string copy_weights_to;
   int run_index = 0;  // among its variant and seed, from 0
+  // Index in the plan of the run that must be done before this one starts (-1: none): a
+  // training run needs the weights of the one before it, a test episode those of the last
+  // training run. Runs without a dependency between them may run side by side (--jobs).
+  int depends_on = -1;
   std::uint64_t controller_seed = 0, sim_seed = 0;
 };
 
@@ -67,6 +71,10 @@ struct PlannedRun {
 // plan then uses the episode index and lets bcnav-sim refuse the world).
 std::vector<PlannedRun> plan_runs(const Config& c,
                                   const std::function<int(const std::string&)>& spawn_count);
+
+// The run moved to another DDS domain: the value after every "--domain" in its command lines
+// (a side-by-side job runs on a domain of its own).
+PlannedRun on_domain(PlannedRun run, int domain);
 
 // Relative path of a variant's weights after training cycle `cycle`.
 std::string weights_after_cycle(const std::string& variant, std::uint64_t seed, int cycle);

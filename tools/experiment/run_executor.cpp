@@ -46,8 +46,10 @@ struct Watch {
   }
   void interrupted(const std::string& when) {
     result.outcome = RunOutcome::kInterrupted;
-    result.error = "interrupted (signal " + std::to_string(hal::stop_signal()) + ") " + when +
-                   " in " + where();
+    const int signal = hal::stop_signal();
+    result.error = (signal != 0 ? "interrupted (signal " + std::to_string(signal) + ") "
+                                : std::string("stopped (another job's run failed) ")) +
+                   when + " in " + where();
   }
   // SIGINT lets the recorder close its file and the controller save its weights; what does not
   // exit within the grace is killed.
@@ -72,8 +74,9 @@ struct Watch {
 
 }  // namespace
 
-RunResult execute_run(const PlannedRun& run, const ExecutorOptions& o, Monitor& monitor,
+RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monitor& monitor,
                       const RunTicker& ticker) {
+  const PlannedRun run = o.domain >= 0 ? on_domain(planned, o.domain) : planned;
   const auto t0 = Clock::now();
   Watch w{run, o, {}, {}};
   const fs::path dir = fs::path(o.out_dir) / run.entry.dir;
@@ -106,7 +109,7 @@ RunResult execute_run(const PlannedRun& run, const ExecutorOptions& o, Monitor& 
             text.find("recording bcnav/activations") != std::string::npos &&
             text.find("recording bcnav/status") != std::string::npos)
           break;
-        if (hal::stop_requested()) {
+        if (o.stopping()) {
           w.interrupted("while waiting for the recorder");
           return finish();
         }
@@ -133,7 +136,7 @@ RunResult execute_run(const PlannedRun& run, const ExecutorOptions& o, Monitor& 
       std::this_thread::sleep_for(100ms);
       const MonitorSnapshot s = monitor.snapshot();
       if (ticker) ticker(s);
-      if (hal::stop_requested()) {
+      if (o.stopping()) {
         w.interrupted("at " + std::to_string(static_cast<double>(s.sim_time_ns) * 1e-9) +
                       " s simulated");
         return finish();

@@ -3,11 +3,13 @@
 // or the user asked to stop. Whatever happens, no child outlives execute_run().
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <string>
 
 #include "experiment/monitor.hpp"
+#include "hal/common/stop_signal.hpp"
 #include "experiment/protocol.hpp"
 
 namespace bcnav::tools::experiment {
@@ -22,6 +24,11 @@ struct ExecutorOptions {
   std::chrono::seconds recorder_ready_within{30};
   std::chrono::seconds recorder_stop_within{10};
   std::chrono::seconds stop_grace{5};
+  int domain = -1;  // >= 0: the run's processes go on this domain (one per side-by-side job)
+  // Set when another job's run failed: this run stops its children like on Ctrl-C.
+  const std::atomic<bool>* abort = nullptr;
+
+  bool stopping() const { return hal::stop_requested() || (abort != nullptr && abort->load()); }
 };
 
 enum class RunOutcome { kDone, kFailed, kInterrupted };
@@ -36,7 +43,8 @@ struct RunResult {
 // Called about every 100 ms while the run goes, for the progress line.
 using RunTicker = std::function<void(const MonitorSnapshot&)>;
 
-RunResult execute_run(const PlannedRun& run, const ExecutorOptions& o, Monitor& monitor,
+// `monitor` must be on the run's domain (o.domain when set).
+RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monitor& monitor,
                       const RunTicker& ticker);
 
 }  // namespace bcnav::tools::experiment

@@ -121,3 +121,42 @@ TEST(ExperimentPlan, WorldFilesAreNamedByTheirStem) {
   EXPECT_TRUE(t.record_args.empty());
   EXPECT_TRUE(t.entry.recording.empty());
 }
+
+// What may run side by side (--jobs): a training chain in order, each test episode after the
+// chain's last training run, baselines whenever.
+TEST(ExperimentPlan, DependenciesChainTrainingAndHangTestsOnItsEnd) {
+  ex::Config c = smoke();
+  c.cells = {"b8", "b12"};
+  const auto runs = ex::plan_runs(c, [](const std::string&) { return 3; });
+  int last_train_b8 = -1, last_train_b12 = -1;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i];
+    const auto& e = r.entry;
+    int& last = e.variant == "b8" ? last_train_b8 : last_train_b12;
+    if (e.variant == "laser" || e.variant == "blind") {
+      EXPECT_EQ(r.depends_on, -1) << e.id;
+    } else if (e.phase == "train") {
+      EXPECT_EQ(r.depends_on, last) << e.id;  // -1 for the first of its chain
+      if (r.depends_on >= 0) {
+        EXPECT_EQ(runs[static_cast<std::size_t>(r.depends_on)].entry.weights_out, e.weights_in);
+      }
+      last = static_cast<int>(i);
+    } else {
+      EXPECT_EQ(r.depends_on, last) << e.id;
+      EXPECT_GE(last, 0);
+    }
+    EXPECT_LT(r.depends_on, static_cast<int>(i));  // the plan order alone works too
+  }
+  EXPECT_EQ(last_train_b8, 14);
+  EXPECT_EQ(last_train_b12, 14 + 3 + 15);
+}
+
+TEST(ExperimentPlan, OnDomainMovesEveryProcess) {
+  const auto runs = ex::plan_runs(smoke(), [](const std::string&) { return 3; });
+  const ex::PlannedRun moved = ex::on_domain(runs.front(), 77);
+  EXPECT_TRUE(has(moved.controller_args, "--domain", "77"));
+  EXPECT_TRUE(has(moved.sim_args, "--domain", "77"));
+  EXPECT_TRUE(has(moved.record_args, "--domain", "77"));
+  EXPECT_FALSE(has(moved.sim_args, "--domain", "42"));
+  EXPECT_TRUE(has(runs.front().sim_args, "--domain", "42"));  // a copy: the plan is unchanged
+}
