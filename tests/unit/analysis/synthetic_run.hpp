@@ -17,17 +17,9 @@
 #include "bcnav_msgs/Pose2DPubSubTypes.h"
 #include "bcnav_msgs/SimTickPubSubTypes.h"
 #include "mcap/mcap.hpp"
+#include "support/cdr.hpp"
 
 namespace bcnav::test {
-
-template <class PubSubType>
-std::vector<std::uint8_t> serialize(const typename PubSubType::type& sample) {
-  PubSubType type;
-  typename PubSubType::type copy = sample;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
-  if (!type.serialize(&copy, &payload)) throw std::runtime_error("serialize failed");
-  return {payload.data, payload.data + payload.length};
-}
 
 inline std::int64_t ns(double s) { return static_cast<std::int64_t>(s * 1e9 + 0.5); }
 
@@ -41,7 +33,7 @@ class McapRun {
     m.header().stamp_ns(ns(t));
     m.tick(tick_++);
     m.clock_mode(msg::CLOCK_MODE_LOCKSTEP);
-    put("bcnav/clock", "bcnav::msg::SimTick", serialize<msg::SimTickPubSubType>(m));
+    put("bcnav/clock", "bcnav::msg::SimTick", to_cdr<msg::SimTickPubSubType>(m));
   }
   void pose(double t, double x, double y, double yaw, double v) {
     msg::Pose2D m;
@@ -50,14 +42,14 @@ class McapRun {
     m.y_m(y);
     m.yaw_rad(yaw);
     m.forward_mps(v);
-    put("bcnav/pose", "bcnav::msg::Pose2D", serialize<msg::Pose2DPubSubType>(m));
+    put("bcnav/pose", "bcnav::msg::Pose2D", to_cdr<msg::Pose2DPubSubType>(m));
   }
   void drive(double t, double linear, double angular) {
     msg::DriveCommand m;
     m.header().stamp_ns(ns(t));
     m.linear_mps(linear);
     m.angular_rps(angular);
-    put("bcnav/drive", "bcnav::msg::DriveCommand", serialize<msg::DriveCommandPubSubType>(m));
+    put("bcnav/drive", "bcnav::msg::DriveCommand", to_cdr<msg::DriveCommandPubSubType>(m));
   }
   void contact(double t, std::uint8_t phase, double x = 0, double y = 0) {
     msg::Contact m;
@@ -66,7 +58,7 @@ class McapRun {
     m.point_y_m(y);
     m.surface_id(2);
     m.phase(phase);
-    put("bcnav/contact", "bcnav::msg::Contact", serialize<msg::ContactPubSubType>(m));
+    put("bcnav/contact", "bcnav::msg::Contact", to_cdr<msg::ContactPubSubType>(m));
   }
   void activations(double t, std::uint8_t cells, const std::vector<float>& predicted,
                    const std::vector<float>& target, float loss) {
@@ -79,7 +71,7 @@ class McapRun {
     m.loss(loss);
     m.cells(cells);
     m.count(static_cast<std::uint8_t>(predicted.size()));
-    put("bcnav/activations", "bcnav::msg::Activations", serialize<msg::ActivationsPubSubType>(m));
+    put("bcnav/activations", "bcnav::msg::Activations", to_cdr<msg::ActivationsPubSubType>(m));
   }
 
  private:

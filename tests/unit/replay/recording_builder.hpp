@@ -12,17 +12,9 @@
 #include "bcnav_msgs/Pose2DPubSubTypes.h"
 #include "bcnav_msgs/SimTickPubSubTypes.h"
 #include "hal/replay/message_source.hpp"
+#include "support/cdr.hpp"
 
 namespace bcnav::test {
-
-template <class PubSubType>
-std::vector<std::uint8_t> to_cdr(const typename PubSubType::type& sample) {
-  PubSubType type;
-  typename PubSubType::type copy = sample;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
-  if (!type.serialize(&copy, &payload)) throw std::runtime_error("serialize failed");
-  return {payload.data, payload.data + payload.length};
-}
 
 inline constexpr std::int64_t kPeriod = 50'000'000;  // 20 Hz
 

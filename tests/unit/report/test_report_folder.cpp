@@ -22,21 +22,14 @@
 #include "bcnav_msgs/SimTickPubSubTypes.h"
 #include "cells/place.hpp"
 #include "mcap/mcap.hpp"
+#include "support/cdr.hpp"
 #include "report/report.hpp"
 
 namespace bcnav::tools::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-template <class PubSubType>
-std::vector<std::uint8_t> cdr(const typename PubSubType::type& sample) {
-  PubSubType type;
-  typename PubSubType::type copy = sample;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
-  if (!type.serialize(&copy, &payload)) throw std::runtime_error("serialize failed");
-  return {payload.data, payload.data + payload.length};
-}
+using test::to_cdr;
 
 // A recording of a robot circling the room's centre: pose and drive every 50 ms, a camera
 // frame (a 32x32 gradient) and its activations every 100 ms.
@@ -64,14 +57,14 @@ void write_run(const std::string& path, std::uint8_t cells, int count, double se
     tick.header().stamp_ns(stamp);
     tick.tick(static_cast<std::uint64_t>(k));
     tick.clock_mode(msg::CLOCK_MODE_LOCKSTEP);
-    put("bcnav/clock", "bcnav::msg::SimTick", cdr<msg::SimTickPubSubType>(tick));
+    put("bcnav/clock", "bcnav::msg::SimTick", to_cdr<msg::SimTickPubSubType>(tick));
     msg::Pose2D p;
     p.header().stamp_ns(stamp);
     p.x_m(x);
     p.y_m(y);
     p.yaw_rad(yaw);
     p.forward_mps(1.0);
-    put("bcnav/pose", "bcnav::msg::Pose2D", cdr<msg::Pose2DPubSubType>(p));
+    put("bcnav/pose", "bcnav::msg::Pose2D", to_cdr<msg::Pose2DPubSubType>(p));
     if (k % 2 == 0) {
       cam->header().stamp_ns(stamp);
       cam->width(32);
@@ -79,7 +72,7 @@ void write_run(const std::string& path, std::uint8_t cells, int count, double se
       cam->step_bytes(96);
       cam->encoding(msg::ENCODING_RGB8);
       for (int i = 0; i < 32 * 96; ++i) cam->data()[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(i + k);
-      put("bcnav/camera", "bcnav::msg::CameraFrame", cdr<msg::CameraFramePubSubType>(*cam));
+      put("bcnav/camera", "bcnav::msg::CameraFrame", to_cdr<msg::CameraFramePubSubType>(*cam));
       msg::Activations act;
       act.header().stamp_ns(stamp);
       std::array<float, 24> g{};
@@ -95,13 +88,13 @@ void write_run(const std::string& path, std::uint8_t cells, int count, double se
       act.loss(loss);
       act.cells(cells);
       act.count(static_cast<std::uint8_t>(count));
-      put("bcnav/activations", "bcnav::msg::Activations", cdr<msg::ActivationsPubSubType>(act));
+      put("bcnav/activations", "bcnav::msg::Activations", to_cdr<msg::ActivationsPubSubType>(act));
     }
     msg::DriveCommand d;
     d.header().stamp_ns(stamp);
     d.linear_mps(1.0);
     d.angular_rps(0.8);
-    put("bcnav/drive", "bcnav::msg::DriveCommand", cdr<msg::DriveCommandPubSubType>(d));
+    put("bcnav/drive", "bcnav::msg::DriveCommand", to_cdr<msg::DriveCommandPubSubType>(d));
   }
   w.close();
 }
