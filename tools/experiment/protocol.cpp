@@ -1,5 +1,7 @@
 #include "experiment/protocol.hpp"
 
+#include <algorithm>
+
 #include <filesystem>
 #include <stdexcept>
 
@@ -165,6 +167,21 @@ std::vector<PlannedRun> plan_runs(const Config& c,
     }
   }
   return runs;
+}
+
+std::vector<double> critical_path_s(const std::vector<PlannedRun>& runs) {
+  // A run depends only on an earlier one, so one pass from the back sees every dependent first.
+  std::vector<double> after(runs.size(), 0.0);  // the longest chain waiting for run i
+  std::vector<double> path(runs.size(), 0.0);
+  for (std::size_t i = runs.size(); i-- > 0;) {
+    path[i] = runs[i].entry.duration_s + after[i];
+    const int dep = runs[i].depends_on;
+    if (dep >= 0) {
+      auto& a = after[static_cast<std::size_t>(dep)];
+      a = std::max(a, path[i]);
+    }
+  }
+  return path;
 }
 
 PlannedRun on_domain(PlannedRun run, int domain) {

@@ -72,6 +72,12 @@ struct PlannedRun {
 std::vector<PlannedRun> plan_runs(const Config& c,
                                   const std::function<int(const std::string&)>& spawn_count);
 
+// For each run, the simulated seconds from its start to the end of the longest chain of runs
+// that wait for it (itself included): the scheduler starts the ready run with the most first,
+// so that four variants' training chains on three jobs interleave instead of the last chain
+// starting when the first has finished.
+std::vector<double> critical_path_s(const std::vector<PlannedRun>& runs);
+
 // The run moved to another DDS domain: the value after every "--domain" in its command lines
 // (a side-by-side job runs on a domain of its own).
 PlannedRun on_domain(PlannedRun run, int domain);

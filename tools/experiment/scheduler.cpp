@@ -26,7 +26,8 @@ class Plan {
         manifest_path_(std::move(manifest_path)),
         options_(options),
         progress_(progress),
-        state_(runs.size(), State::kPending) {}
+        state_(runs.size(), State::kPending),
+        critical_(critical_path_s(runs)) {}
 
   void job(int lane, int domain) {
     ExecutorOptions o = options_;
@@ -63,15 +64,18 @@ class Plan {
  private:
   bool stopped() const { return abort_.load() || hal::stop_requested(); }
 
+  // The ready run with the longest chain still waiting for it (ties: the plan's order).
   int next_ready() const {
+    int best = -1;
     for (std::size_t i = 0; i < runs_.size(); ++i) {
       if (state_[i] != State::kPending) continue;
       const int dep = runs_[i].depends_on;
-      if (dep < 0 || state_[static_cast<std::size_t>(dep)] == State::kDone) {
-        return static_cast<int>(i);
+      if (dep >= 0 && state_[static_cast<std::size_t>(dep)] != State::kDone) continue;
+      if (best < 0 || critical_[i] > critical_[static_cast<std::size_t>(best)]) {
+        best = static_cast<int>(i);
       }
     }
-    return -1;
+    return best;
   }
 
   // The weights at the end of a training cycle, kept under their cycle's name.
@@ -130,6 +134,7 @@ class Plan {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::vector<State> state_;  // under mutex_
+  const std::vector<double> critical_;  // critical_path_s of each run
   int running_ = 0;           // under mutex_
   int exit_code_ = 0;         // under mutex_ (read after the jobs joined)
   std::atomic<bool> abort_{false};

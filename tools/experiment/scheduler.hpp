@@ -1,6 +1,7 @@
 // The plan carried out on one or more jobs side by side (--jobs): each job is a thread with a
 // DDS domain and a monitor of its own, taking the next run whose dependency is done (a
-// training chain runs in order; test episodes and baselines are independent of each other).
+// training chain runs in order; test episodes and baselines are independent of each other),
+// the one with the longest chain of runs waiting for it first.
 // A lockstep run keeps about one core busy - the simulation and the controller take turns -
 // so on a 2-core machine two jobs nearly double the throughput.
 //

@@ -160,3 +160,18 @@ TEST(ExperimentPlan, OnDomainMovesEveryProcess) {
   EXPECT_FALSE(has(moved.sim_args, "--domain", "42"));
   EXPECT_TRUE(has(runs.front().sim_args, "--domain", "42"));  // a copy: the plan is unchanged
 }
+
+// The scheduler's priority: a chain's head carries the whole chain and its longest test; a
+// baseline only itself.
+TEST(ExperimentPlan, CriticalPathIsTheLongestChainWaitingForARun) {
+  ex::Config c = smoke();  // T = 4 s, tests of 5 s
+  c.cells = {"b8", "b12"};
+  const auto runs = ex::plan_runs(c, [](const std::string&) { return 3; });
+  const auto path = ex::critical_path_s(runs);
+  ASSERT_EQ(path.size(), runs.size());
+  EXPECT_DOUBLE_EQ(path[0], 15 * 4.0 + 5.0);   // b8's first training run
+  EXPECT_DOUBLE_EQ(path[14], 4.0 + 5.0);       // its last
+  EXPECT_DOUBLE_EQ(path[15], 5.0);             // a test episode
+  EXPECT_DOUBLE_EQ(path[18], 15 * 4.0 + 5.0);  // b12's first training run
+  EXPECT_DOUBLE_EQ(path.back(), 5.0);          // a baseline
+}
