@@ -1,6 +1,7 @@
-// One child process (bcnav-sim, bcnav-controller, bcnav-record): started with posix_spawn in a
+// One child process (bcnav-sim, bcnav-controller, bcnav-record): started with fork + exec in a
 // process group of its own, so a Ctrl-C on the terminal reaches the experiment only and the
-// experiment decides how each child stops; stdout and stderr go to a log file.
+// experiment decides how each child stops; with SIGTERM as its parent-death signal, so not even
+// a SIGKILLed experiment leaves children behind; stdout and stderr go to a log file.
 #pragma once
 
 #include <sys/types.h>
