@@ -226,15 +226,19 @@ void add_claims(Results& r) {
       c.evidence = !b24 ? "b24 not tested" : "neither b8 nor b12 tested";
       c.verdict = "not tested";
     } else {
+      // The claim is a contrast: the smaller cell sets navigate and d = 24 does not. When
+      // none of them navigates, b24 failing shows nothing about d.
       std::string ev = nav_evidence(*b24);
-      double worst_small = 0;  // b24 must do worse than the worse of b8 and b12
+      bool small_navigates = false;
       for (const GroupResult* g : {b8, b12}) {
         if (!g) continue;
-        worst_small = std::max(worst_small, g->contacts_per_100m);
+        small_navigates = small_navigates || navigates(*g);
         ev += "; vs " + nav_evidence(*g);
       }
-      c.evidence = ev + " (fails: misses a navigation target and has more contacts/100 m than b8 and b12)";
-      c.verdict = (!navigates(*b24) && b24->contacts_per_100m > worst_small) ? "reproduced" : "not reproduced";
+      c.evidence = ev + " (fails: misses a navigation target that b8 or b12 meets)";
+      c.verdict = navigates(*b24)     ? "not reproduced"
+                  : small_navigates   ? "reproduced"
+                                      : "inconclusive: b24 fails, but so do b8 and b12";
     }
     r.claims.push_back(c);
   }
