@@ -120,10 +120,16 @@ void results_and_report(const an::Manifest& m, const std::string& out, const std
   if (access(report.c_str(), X_OK) != 0) return;
   try {
     const std::string log = out + "/report.log";
+    std::printf("bcnav-report %s (it reads every recording again; Ctrl-C skips it)\n", out.c_str());
+    std::fflush(stdout);
     ex::Child child("bcnav-report", report, {out}, out, log);
-    if (!child.wait_for(std::chrono::minutes(5))) {
+    // No time limit: a paper-protocol folder holds 15 GB of recordings (about 10 min here).
+    while (!child.wait_for(std::chrono::seconds(1)) && !bcnav::hal::stop_requested()) {
+    }
+    if (!child.exited()) {
       child.stop(std::chrono::seconds(2));
-      std::fprintf(stderr, "bcnav-experiment: bcnav-report took over 5 min; stopped\n");
+      std::fprintf(stderr, "bcnav-experiment: bcnav-report stopped; run it again with: "
+                   "bcnav-report %s\n", out.c_str());
     } else if (child.status() != 0) {
       std::fprintf(stderr, "bcnav-experiment: bcnav-report failed (%s):\n%s",
                    child.describe_status().c_str(), child.log_tail().c_str());
