@@ -402,6 +402,15 @@ NodeStats SimNode::run(const std::atomic<bool>& stop) {
   } else {
     run_realtime(stop);
   }
+  // The last samples may still be in flight to a reader (a recorder stopped as soon as this
+  // process exits would lose the end of the run): give the reliable topics a moment to be
+  // acknowledged by every matched reader.
+  const eprosima::fastrtps::Duration_t ack_wait(1, 0);
+  dds_->scan.raw().wait_for_acknowledgments(ack_wait);
+  dds_->camera.raw().wait_for_acknowledgments(ack_wait);
+  dds_->pose.raw().wait_for_acknowledgments(ack_wait);
+  dds_->contact.raw().wait_for_acknowledgments(ack_wait);
+  dds_->clock.raw().wait_for_acknowledgments(ack_wait);
   print_status(true);
   stats_.sim_s = static_cast<double>(sim_.stamp_ns()) * 1e-9;
   stats_.wall_s = static_cast<double>(monotonic_ns() - start) * 1e-9;

@@ -181,8 +181,9 @@ RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monit
     }
 
     if (rec != nullptr) {
-      // A moment for the last samples to reach the recorder, then it closes the file.
-      std::this_thread::sleep_for(300ms);
+      // The simulation waited for its last samples to be acknowledged; the recorder's listener
+      // may still be queueing them on a loaded machine: a moment, then it closes the file.
+      std::this_thread::sleep_for(1s);
       rec->signal(SIGINT);
       if (!rec->wait_for(o.recorder_stop_within)) {
         w.fail(*rec, "did not exit within " + std::to_string(o.recorder_stop_within.count()) +
