@@ -26,6 +26,7 @@ function(bcnav_gtest name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(support)  # bcnav_test_files, bcnav_test_process
 add_subdirectory(unit)
 add_subdirectory(fuzz)
 # The sanitizer build runs the unit label only: skip the multi-process, timing and allocation

@@ -10,9 +10,10 @@ echo "== tests: unit, alloc, fuzz (in parallel) =="
 (cd build && ctest --output-on-failure -j 2 -LE "integration|timing")
 echo "== tests: integration and timing (processes over DDS, wall-clock rates; one at a time) =="
 # Several processes over DDS on a shared 2-core machine: a test that fails is run once more
-# (its failure stays in the output above the rerun). Seen once in ~20 runs:
-# SimLockstep.LateJoiningPeerIsServedByResend, a late-joining peer that never got tick 0's
-# samples from the resends (see the issue 5 note).
+# (its failure stays in the output above the rerun, so a new flake is still seen). The flake
+# this was added for, SimLockstep tests stalling about once in 20 runs, was the test peer
+# ignoring the simulation's resends after its first answer was lost while the endpoints
+# matched; tools/drive_script/lockstep_peer now answers them again.
 (cd build && ctest --output-on-failure -L "integration|timing" --repeat until-pass:2)
 
 echo "== unit tests under ASan + UBSan =="

@@ -364,7 +364,9 @@ void Controller::learn() {
   }
   // Results come back in the same tick (inline) or a few ticks later (the learner's thread).
   TrainResult result;
+  bool took_any = false;
   while (learner_.take_result(result)) {
+    took_any = true;
     if (train_loss_count_ < first_losses_.size()) first_losses_[train_loss_count_] = result.loss;
     last_losses_[train_loss_count_ % last_losses_.size()] = result.loss;
     ++train_loss_count_;
@@ -375,6 +377,11 @@ void Controller::learn() {
     r.v = {result.loss, static_cast<double>(result.samples), result.label_mean,
            pending_reference_stamp_ == result.stamp_ns ? pending_reference_loss_ : std::nan("")};
     log_.append(r);
+  }
+  if (took_any) {  // the summary's loss windows change only with a new result
+    const std::size_t n = std::min<std::size_t>(train_loss_count_, first_losses_.size());
+    summary_.train_loss_first = mean_of(first_losses_.data(), n);
+    summary_.train_loss_last = mean_of(last_losses_.data(), n);
   }
 }
 
@@ -399,9 +406,6 @@ void Controller::telemetry() {
   }
   summary_.interventions = safety_.interventions();
   summary_.contacts = contact_.contacts_total;
-  const std::size_t n = std::min<std::size_t>(train_loss_count_, first_losses_.size());
-  summary_.train_loss_first = mean_of(first_losses_.data(), n);
-  summary_.train_loss_last = mean_of(last_losses_.data(), n);
   if (now_ns_ >= next_status_ns_) {
     next_status_ns_ += static_cast<std::int64_t>(std::llround(1e9 / config_.status_rate_hz));
     if (next_status_ns_ <= now_ns_) next_status_ns_ = now_ns_ + kSecond;

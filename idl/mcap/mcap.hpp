@@ -21,6 +21,9 @@
 // - Unknown schema or message encodings are not damage: the consumer decides what to do.
 // - A file is read on demand, not loaded whole; allocations are bounded by the file size and,
 //   for a chunk's decompressed data, by its declared size and at most 256 MiB.
+// - A Writer or Reader keeps its chunk buffers and compression contexts from chunk to chunk,
+//   for its lifetime: it holds about its largest chunk, uncompressed and compressed, however
+//   long the recording.
 #pragma once
 
 #include <cstdint>

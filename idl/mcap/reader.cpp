@@ -111,8 +111,17 @@ struct Reader::Impl {
   bool stopped = false;
   SummaryInfo summary;
 
-  std::vector<std::uint8_t> record;  // content of the record being read
-  std::vector<std::uint8_t> chunk;   // decompressed records of the chunk being read
+  // Reused record after record, chunk after chunk: each keeps the capacity of the largest
+  // record (chunk) read so far.
+  detail::Bytes record;  // content of the record being read
+  detail::Bytes chunk;   // decompressed records of the chunk being read (compressed chunks)
+  detail::Decompressor decompressor;
+  // A CRC read_chunk() computed over part of `record`: the stored data of an uncompressed
+  // chunk, whose chunk CRC and data section CRC cover the same bytes.
+  struct PartCrc {
+    std::size_t at = 0, length = 0;
+    std::uint32_t crc = 0;
+  };
 
   void add_damage(std::uint64_t at, std::string what) { damage.push_back({at, std::move(what)}); }
 
@@ -159,7 +168,7 @@ struct Reader::Impl {
     const std::uint64_t size = src->size();
     const std::uint64_t tail = detail::kRecordHeader + detail::kFooterContent + 8;
     if (size < 8 + tail) return;
-    std::vector<std::uint8_t> b;
+    detail::Bytes b;
     if (!src->read(size - tail, tail, b)) return;
     if (!std::equal(detail::kMagic.begin(), detail::kMagic.end(), b.end() - 8)) return;
     Decoder d(b);
@@ -178,7 +187,7 @@ struct Reader::Impl {
                                 std::to_string(offsets_start) + " outside the file");
       return;
     }
-    std::vector<std::uint8_t> bytes;
+    detail::Bytes bytes;
     // The summary CRC covers the summary up to the footer's summary_offset_start field.
     if (!src->read(start, footer_at + detail::kRecordHeader + 16 - start, bytes)) return;
     if (crc != 0) {
@@ -263,7 +272,7 @@ struct Reader::Impl {
   std::optional<std::uint64_t> next_indexed_chunk(std::uint64_t pos) {
     for (const ChunkIndexEntry& c : summary.chunks) {
       if (c.offset <= pos) continue;
-      std::vector<std::uint8_t> h;
+      detail::Bytes h;
       if (!src->read(c.offset, detail::kRecordHeader, h)) return std::nullopt;
       Decoder d(h);
       if (d.u8() == static_cast<std::uint8_t>(Op::kChunk) &&
@@ -275,9 +284,12 @@ struct Reader::Impl {
 
   // ---- chunks ----
   // Validates a chunk and everything in it; on success appends its schemas, channels and
-  // messages (spans into `chunk`). Returns false after recording the damage.
+  // messages (spans into `chunk`, or into `record` for an uncompressed chunk, which is read
+  // where it lies) and sets `data` to the chunk's records. Returns false after recording the
+  // damage. `part` is set when the chunk CRC was computed over bytes of the record.
   bool read_chunk(std::uint64_t at, std::vector<Parsed>& out,
-                  std::map<std::uint16_t, std::uint64_t>& per_channel) {
+                  std::map<std::uint16_t, std::uint64_t>& per_channel,
+                  std::span<const std::uint8_t>& data, std::optional<PartCrc>& part) {
     Decoder d(record);
     const std::uint64_t start_ns = d.u64();
     const std::uint64_t end_ns = d.u64();
@@ -301,18 +313,30 @@ struct Reader::Impl {
                          std::to_string(kMaxChunkBytes) + "-byte limit; chunk skipped");
       return false;
     }
-    std::string error;
-    if (!detail::decompress(*c, packed, usize, chunk, error)) {
-      add_damage(at, "chunk: " + error);
-      return false;
+    if (*c == Compression::kNone) {
+      // The same checks and messages as for decompressed data, without the copy.
+      if (packed.size() > usize) {
+        add_damage(at, "chunk: chunk longer than " + std::to_string(usize) + " bytes");
+        return false;
+      }
+      data = packed;
+    } else {
+      std::string error;
+      if (!decompressor.decompress(*c, packed, usize, chunk, error)) {
+        add_damage(at, "chunk: " + error);
+        return false;
+      }
+      data = chunk;
     }
-    if (chunk.size() != usize) {
-      add_damage(at, "chunk: decompressed to " + std::to_string(chunk.size()) +
+    if (data.size() != usize) {
+      add_damage(at, "chunk: decompressed to " + std::to_string(data.size()) +
                          " bytes, header says " + std::to_string(usize));
       return false;
     }
     if (ucrc != 0) {
-      const std::uint32_t got = detail::crc32_of(chunk);
+      const std::uint32_t got = detail::crc32_of(data);
+      if (*c == Compression::kNone)
+        part = PartCrc{static_cast<std::size_t>(packed.data() - record.data()), packed.size(), got};
       if (got != ucrc) {
         add_damage(at, "chunk CRC mismatch: stored " + detail::hex32(ucrc) + ", computed " +
                            detail::hex32(got));
@@ -328,18 +352,18 @@ struct Reader::Impl {
       return find_channel(id) != nullptr || new_channel_ids.count(id) != 0;
     };
     std::uint64_t pos = 0;
-    while (pos < chunk.size()) {
+    while (pos < data.size()) {
       auto fail = [&](const std::string& what) {
         add_damage(at, "chunk: record at +" + std::to_string(pos) + " of its data: " + what);
         return false;
       };
-      if (chunk.size() - pos < detail::kRecordHeader) return fail("truncated record header");
-      Decoder h(std::span<const std::uint8_t>(chunk).subspan(pos, detail::kRecordHeader));
+      if (data.size() - pos < detail::kRecordHeader) return fail("truncated record header");
+      Decoder h(data.subspan(pos, detail::kRecordHeader));
       const std::uint8_t op = h.u8();
       const std::uint64_t len = h.u64();
-      if (len > chunk.size() - pos - detail::kRecordHeader)
+      if (len > data.size() - pos - detail::kRecordHeader)
         return fail(op_label(op) + " runs past the chunk's end");
-      Decoder r(std::span<const std::uint8_t>(chunk).subspan(pos + detail::kRecordHeader, len));
+      Decoder r(data.subspan(pos + detail::kRecordHeader, len));
       switch (static_cast<Op>(op)) {
         case Op::kSchema: {
           Schema s;
@@ -402,7 +426,7 @@ struct Reader::Impl {
     std::uint32_t crc = detail::crc32_of(detail::kMagic);
     bool crc_valid = true;   // false once a resync skipped bytes
     bool closed = false;     // DataEnd (or a footer) reached
-    std::vector<std::uint8_t> head;
+    detail::Bytes head;
     // The last good chunk's messages per channel, to check the MessageIndex records after it.
     std::optional<std::map<std::uint16_t, std::uint64_t>> last_chunk;
     std::vector<Parsed> parsed;
@@ -461,7 +485,7 @@ struct Reader::Impl {
         break;
       }
       crc = detail::crc32_update(crc, head);
-      crc = detail::crc32_update(crc, record);
+      if (static_cast<Op>(op) != Op::kChunk) crc = detail::crc32_update(crc, record);
       Decoder r(record);
       switch (static_cast<Op>(op)) {
         case Op::kHeader:
@@ -506,11 +530,15 @@ struct Reader::Impl {
         case Op::kChunk: {
           parsed.clear();
           std::map<std::uint16_t, std::uint64_t> per_channel;
-          if (read_chunk(pos, parsed, per_channel)) {
+          std::span<const std::uint8_t> data;
+          std::optional<PartCrc> part;
+          const bool good = read_chunk(pos, parsed, per_channel, data, part);
+          crc = data_crc(crc, part);
+          if (good) {
             ++chunks;
             ++chunks_by_compression[last_chunk_compression];
             chunk_bytes_compressed += last_chunk_packed;
-            chunk_bytes_uncompressed += chunk.size();
+            chunk_bytes_uncompressed += data.size();
             last_chunk = std::move(per_channel);
             for (const Parsed& p : parsed)
               if (!deliver(p)) {
@@ -557,6 +585,16 @@ struct Reader::Impl {
         add_damage(size, "no footer at the end of the file: truncated after the data section");
       cross_check();
     }
+  }
+
+  // The data section CRC `crc` extended over `record`, taking the CRC of `part` of it as
+  // given rather than computing it again.
+  std::uint32_t data_crc(std::uint32_t crc, const std::optional<PartCrc>& part) const {
+    const std::span<const std::uint8_t> all(record);
+    if (!part) return detail::crc32_update(crc, all);
+    crc = detail::crc32_update(crc, all.first(part->at));
+    crc = detail::crc32_append(crc, part->crc, part->length);
+    return detail::crc32_update(crc, all.subspan(part->at + part->length));
   }
 
   // What the summary says against what the scan found. Mismatches are damage; the data read

@@ -20,7 +20,7 @@ std::string_view op_name(std::uint8_t op) {
 
 void Encoder::str(std::string_view s) {
   u32(static_cast<std::uint32_t>(s.size()));
-  out_.insert(out_.end(), s.begin(), s.end());
+  out_.append({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()});
 }
 
 void Encoder::string_map(const std::map<std::string, std::string>& m) {
@@ -40,8 +40,11 @@ std::size_t Encoder::begin_record(Op op) {
 }
 
 void Encoder::end_record(std::size_t length_at) {
-  const std::uint64_t n = out_.size() - length_at - 8;
-  for (int i = 0; i < 8; ++i) out_[length_at + i] = static_cast<std::uint8_t>(n >> (8 * i));
+  set_u64(length_at, out_.size() - length_at - 8);
+}
+
+void Encoder::set_u64(std::size_t at, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) out_[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
 std::size_t Encoder::begin_u32_length() {
@@ -106,6 +109,12 @@ std::uint32_t crc32_update(std::uint32_t crc, std::span<const std::uint8_t> byte
     done += n;
   }
   return crc;
+}
+
+std::uint32_t crc32_append(std::uint32_t crc_a, std::uint32_t crc_b, std::uint64_t length_b) {
+  // Chunks and records are far below 2^63 bytes; a 32-bit z_off_t could not hold their sizes.
+  static_assert(sizeof(z_off_t) >= sizeof(std::uint64_t), "zlib without 64-bit offsets");
+  return static_cast<std::uint32_t>(::crc32_combine(crc_a, crc_b, static_cast<z_off_t>(length_b)));
 }
 
 std::string hex32(std::uint32_t v) {

@@ -19,8 +19,13 @@ class FileSource final : public Source {
   }
   ~FileSource() override { std::fclose(file_); }
   std::uint64_t size() const override { return size_; }
-  bool read(std::uint64_t offset, std::uint64_t n, std::vector<std::uint8_t>& out) override {
+  bool read(std::uint64_t offset, std::uint64_t n, Bytes& out) override {
     if (offset > size_ || n > size_ - offset) return false;
+    // The old contents are not needed (growing copies nothing). A quarter to spare, never past
+    // the rest of the file: the next chunks, a few percent longer or shorter, fit too.
+    out.clear();
+    if (n > out.capacity())
+      out.reserve(static_cast<std::size_t>(std::min(n + n / 4, size_ - offset)));
     out.resize(static_cast<std::size_t>(n));
     if (n == 0) return true;
     if (fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0) return false;
@@ -38,10 +43,11 @@ class MemorySource final : public Source {
     name_ = "MCAP buffer";
   }
   std::uint64_t size() const override { return bytes_.size(); }
-  bool read(std::uint64_t offset, std::uint64_t n, std::vector<std::uint8_t>& out) override {
+  bool read(std::uint64_t offset, std::uint64_t n, Bytes& out) override {
     if (offset > bytes_.size() || n > bytes_.size() - offset) return false;
-    out.assign(bytes_.begin() + static_cast<std::ptrdiff_t>(offset),
-               bytes_.begin() + static_cast<std::ptrdiff_t>(offset + n));
+    out.clear();
+    out.append(
+        std::span(bytes_).subspan(static_cast<std::size_t>(offset), static_cast<std::size_t>(n)));
     return true;
   }
 
@@ -51,7 +57,7 @@ class MemorySource final : public Source {
 
 void check_magic(Source& s) {
   if (s.size() == 0) throw Error(s.name() + " is empty");
-  std::vector<std::uint8_t> head;
+  Bytes head;
   const std::uint64_t n = std::min<std::uint64_t>(s.size(), kMagic.size());
   if (!s.read(0, n, head)) throw Error("cannot read " + s.name());
   if (n < kMagic.size() || !std::equal(kMagic.begin(), kMagic.end(), head.begin())) {

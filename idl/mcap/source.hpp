@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "mcap/records.hpp"
+
 namespace bcnav::mcap::detail {
 
 class Source {
@@ -15,7 +17,7 @@ class Source {
   virtual ~Source() = default;
   virtual std::uint64_t size() const = 0;
   // Reads exactly n bytes at offset into out (resized); false if they are not all there.
-  virtual bool read(std::uint64_t offset, std::uint64_t n, std::vector<std::uint8_t>& out) = 0;
+  virtual bool read(std::uint64_t offset, std::uint64_t n, Bytes& out) = 0;
   const std::string& name() const { return name_; }
 
  protected:

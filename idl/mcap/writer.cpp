@@ -1,9 +1,11 @@
 // The MCAP writer: header, schemas/channels/metadata in the data section as they are added,
 // messages in chunks (each followed by one MessageIndex per channel and flushed to the file at
 // once), then on close DataEnd, the summary section, summary offsets and the footer.
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "mcap/compression.hpp"
@@ -67,20 +69,31 @@ struct Writer::Impl {
   std::uint64_t start_ns = 0, end_ns = 0;
 
   // The open chunk: its uncompressed records and, per channel, (log time, offset) entries.
-  std::vector<std::uint8_t> chunk;
+  // Both are emptied, not freed, when a chunk closes: the next chunk reuses their memory.
+  // A channel without messages in a chunk has an empty list (and no MessageIndex).
+  detail::Bytes chunk;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_entries;
   std::uint64_t chunk_start_ns = 0, chunk_end_ns = 0;
+  // The chunk record being written (its header, a compressed chunk's data, the message
+  // indexes after it), also reused.
+  detail::Bytes record;
+  detail::Compressor compressor;
 
   [[noreturn]] void fail(const char* what) {
     const int e = errno;
     throw Error(std::string(what) + " " + path + ": " + std::strerror(e));
   }
 
-  void put(const std::vector<std::uint8_t>& bytes, bool data_section = true) {
+  // Appends bytes to the file; `crc` is their CRC when the caller has it already.
+  void put(std::span<const std::uint8_t> bytes, bool data_section = true,
+           std::optional<std::uint32_t> crc = std::nullopt) {
     if (file == nullptr) throw Error("write to closed recording " + path);
     if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file) != bytes.size())
       fail("cannot write");
-    if (data_section) data_crc = detail::crc32_update(data_crc, bytes);
+    if (data_section) {
+      data_crc = crc ? detail::crc32_append(data_crc, *crc, bytes.size())
+                     : detail::crc32_update(data_crc, bytes);
+    }
     offset += bytes.size();
   }
 
@@ -88,36 +101,78 @@ struct Writer::Impl {
     if (std::fflush(file) != 0) fail("cannot write");
   }
 
+  // Room for `n` more bytes in the open chunk. A chunk closes once it reaches chunk_bytes, so
+  // it holds at most chunk_bytes - 1 plus the record that closes it. For limits up to 4 MiB
+  // the buffer is reserved for that at once, with a quarter of chunk_bytes for the closing
+  // record (a camera frame, in the recorder's 1 MiB chunks): it is neither grown nor copied
+  // while a chunk fills, and as it is not zeroed, what a chunk closed early by its time span
+  // does not reach is never touched. Larger limits double as the chunk fills. Either way it
+  // keeps about the size of the largest chunk (1.25 MiB for 1 MiB chunks, unless a larger
+  // record needs more).
+  void reserve_chunk(std::size_t n) {
+    constexpr std::uint64_t kReservedWhole = 4u << 20;
+    constexpr std::uint64_t kMax = std::numeric_limits<std::size_t>::max();
+    const std::uint64_t fits = options.chunk_bytes - 1;            // chunk_bytes >= 1
+    const std::uint64_t most = fits > kMax - n ? kMax : fits + n;  // with this record
+    if (fits <= kReservedWhole)
+      chunk.reserve(static_cast<std::size_t>(std::max(most, fits + fits / 4)));
+    else
+      chunk.grow_to(chunk.size() + n, static_cast<std::size_t>(most));
+  }
+
   void close_chunk() {
     if (chunk.empty()) return;
-    const std::vector<std::uint8_t> packed = detail::compress(options.compression, chunk);
-    std::vector<std::uint8_t> out;
-    out.reserve(packed.size() + 128);
-    Encoder e(out);
+    const Compression c = options.compression;
+    const bool stored = c == Compression::kNone;
+    const std::string_view compression = detail::chunk_compression_name(c);
+    const std::uint32_t chunk_crc = detail::crc32_of(chunk);
+    // The record is reserved whole, so writing it never reallocates: the header, the
+    // compressed data (a stored chunk's data is written straight from `chunk`) and one
+    // MessageIndex (record header, channel id, array length, 16 bytes an entry) per channel.
+    // An eighth to spare when it grows, so that the next chunk, a little larger, fits too.
+    const std::size_t header = detail::kRecordHeader + 8 + 8 + 8 + 4 + 4 + compression.size() + 8;
+    std::size_t indexes = 0;
+    for (const auto& [channel, entries] : chunk_entries)
+      if (!entries.empty()) indexes += detail::kRecordHeader + 2 + 4 + 16 * entries.size();
+    const std::size_t room = stored ? 0 : detail::Compressor::bound(c, chunk.size());
+    record.clear();
+    const std::size_t need = header + room + indexes;
+    if (need > record.capacity()) record.reserve(need + need / 8);
+
+    Encoder e(record);
     const std::size_t len = e.begin_record(Op::kChunk);
     e.u64(chunk_start_ns);
     e.u64(chunk_end_ns);
     e.u64(chunk.size());
-    e.u32(detail::crc32_of(chunk));
-    e.str(detail::chunk_compression_name(options.compression));
-    e.u64(packed.size());
-    e.bytes(packed);
-    e.end_record(len);
+    e.u32(chunk_crc);
+    e.str(compression);
+    const std::size_t packed_at = e.size();
+    e.u64(0);  // compressed size, below
+    std::size_t packed = chunk.size();
+    if (!stored) {
+      record.resize(header + room);
+      packed = compressor.compress(c, chunk, std::span(record).subspan(header, room));
+      record.resize(header + packed);
+    }
+    e.set_u64(packed_at, packed);
+    e.set_u64(len, header - detail::kRecordHeader + packed);
+    const std::uint64_t chunk_length = header + packed;
 
     ChunkIndexEntry ix;
     ix.start_ns = chunk_start_ns;
     ix.end_ns = chunk_end_ns;
     ix.offset = offset;
-    ix.length = out.size();
-    ix.compressed = packed.size();
+    ix.length = chunk_length;
+    ix.compressed = packed;
     ix.uncompressed = chunk.size();
-    const std::size_t indexes_at = out.size();
+    const std::size_t indexes_at = record.size();  // the file offset is offset + chunk_length
     for (auto& [channel, entries] : chunk_entries) {
+      if (entries.empty()) continue;
       // Message indexes are sorted by log time (the spec's readers merge on it); stable so
       // equal times keep file order.
       std::stable_sort(entries.begin(), entries.end(),
                        [](const auto& a, const auto& b) { return a.first < b.first; });
-      ix.index_offsets[channel] = offset + out.size();
+      ix.index_offsets[channel] = offset + chunk_length + (record.size() - indexes_at);
       const std::size_t at = e.begin_record(Op::kMessageIndex);
       e.u16(channel);
       const std::size_t arr = e.begin_u32_length();
@@ -128,16 +183,25 @@ struct Writer::Impl {
       e.end_u32_length(arr);
       e.end_record(at);
     }
-    ix.index_length = out.size() - indexes_at;
-    put(out);
+    ix.index_length = record.size() - indexes_at;
+    const std::span<const std::uint8_t> all(record);
+    if (stored) {
+      // The chunk's bytes go to the file from where the messages were put, and the data
+      // section CRC takes the chunk CRC over them instead of a second pass.
+      put(all.first(header));
+      put(chunk, true, chunk_crc);
+      put(all.subspan(header));
+    } else {
+      put(all);
+    }
     sync();  // a killed recorder loses at most the open chunk
     chunk_index.push_back(std::move(ix));
     chunk.clear();
-    chunk_entries.clear();
+    for (auto& [channel, entries] : chunk_entries) entries.clear();
   }
 
   void write_summary() {
-    std::vector<std::uint8_t> out;
+    detail::Bytes out;
     Encoder e(out);
     const std::size_t at = e.begin_record(Op::kDataEnd);
     e.u32(data_crc);
@@ -258,7 +322,8 @@ Writer::Writer(const std::string& path, WriterOptions options) : impl_(std::make
   if (impl_->options.chunk_bytes == 0) impl_->options.chunk_bytes = 1;
   impl_->file = std::fopen(path.c_str(), "wb");
   if (impl_->file == nullptr) impl_->fail("cannot open");
-  std::vector<std::uint8_t> out(detail::kMagic.begin(), detail::kMagic.end());
+  detail::Bytes out;
+  out.append(detail::kMagic);
   Encoder e(out);
   const std::size_t r = e.begin_record(Op::kHeader);
   e.str(impl_->options.profile);
@@ -289,7 +354,7 @@ std::uint16_t Writer::add_schema(std::string name, std::string encoding, std::st
            std::move(encoding), std::move(data)};
   // Written now, outside any chunk (the open chunk is still in memory, so this lands before
   // the chunk that holds the first message of a channel using it).
-  std::vector<std::uint8_t> out;
+  detail::Bytes out;
   Encoder e(out);
   Impl::encode_schema(e, s);
   impl_->put(out);
@@ -306,7 +371,7 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, std::string topic,
   if (impl_->channels.size() >= 0xFFFE) throw std::length_error("mcap: too many channels");
   Channel c{static_cast<std::uint16_t>(impl_->channels.size() + 1), schema_id, std::move(topic),
             std::move(message_encoding), std::move(metadata)};
-  std::vector<std::uint8_t> out;
+  detail::Bytes out;
   Encoder e(out);
   Impl::encode_channel(e, c);
   impl_->put(out);
@@ -332,6 +397,7 @@ void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64
     m.chunk_end_ns = std::max(m.chunk_end_ns, log_time_ns);
   }
   m.chunk_entries[channel_id].emplace_back(log_time_ns, m.chunk.size());
+  m.reserve_chunk(detail::kRecordHeader + 2 + 4 + 8 + 8 + data.size());
   Encoder e(m.chunk);
   const std::size_t r = e.begin_record(Op::kMessage);
   e.u16(channel_id);
@@ -352,7 +418,7 @@ void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64
 }
 
 void Writer::add_metadata(std::string name, std::map<std::string, std::string> entries) {
-  std::vector<std::uint8_t> out;
+  detail::Bytes out;
   Encoder e(out);
   const std::size_t r = e.begin_record(Op::kMetadata);
   e.str(name);

@@ -404,13 +404,16 @@ NodeStats SimNode::run(const std::atomic<bool>& stop) {
   }
   // The last samples may still be in flight to a reader (a recorder stopped as soon as this
   // process exits would lose the end of the run): give the reliable topics a moment to be
-  // acknowledged by every matched reader.
-  const eprosima::fastrtps::Duration_t ack_wait(1, 0);
-  dds_->scan.raw().wait_for_acknowledgments(ack_wait);
-  dds_->camera.raw().wait_for_acknowledgments(ack_wait);
-  dds_->pose.raw().wait_for_acknowledgments(ack_wait);
-  dds_->contact.raw().wait_for_acknowledgments(ack_wait);
-  dds_->clock.raw().wait_for_acknowledgments(ack_wait);
+  // acknowledged by every matched reader. One budget of 1 s for all of them: a writer whose
+  // readers only acknowledge with the next heartbeat would otherwise cost its own second each.
+  const std::int64_t ack_deadline = monotonic_ns() + 1'000'000'000;
+  for (auto* writer : {&dds_->scan.raw(), &dds_->camera.raw(), &dds_->pose.raw(),
+                       &dds_->contact.raw(), &dds_->clock.raw()}) {
+    const std::int64_t left = std::max<std::int64_t>(0, ack_deadline - monotonic_ns());
+    writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+        static_cast<std::int32_t>(left / 1'000'000'000),
+        static_cast<std::uint32_t>(left % 1'000'000'000)));
+  }
   print_status(true);
   stats_.sim_s = static_cast<double>(sim_.stamp_ns()) * 1e-9;
   stats_.wall_s = static_cast<double>(monotonic_ns() - start) * 1e-9;

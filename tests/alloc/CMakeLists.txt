@@ -14,12 +14,12 @@ bcnav_gtest(test_nn_alloc LABEL alloc TIMEOUT 300
 # bcnav-sim in lockstep allocates nothing after warm-up.
 bcnav_gtest(test_hal_dds_alloc LABEL alloc TIMEOUT 180
   SOURCES hal_dds_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
-  LIBS bcnav_hal_dds)
+  LIBS bcnav_hal_dds bcnav_test_process)
 add_dependencies(test_hal_dds_alloc bcnav-sim)
 
 # The whole controller: 1,000 ticks after warm-up on the loopback and the DDS board, float and
 # int8, training inline and on the learner thread - zero allocations on the control thread.
 bcnav_gtest(test_controller_alloc LABEL alloc TIMEOUT 600
   SOURCES controller_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
-  LIBS bcnav_controller bcnav_hal_loopback bcnav_hal_dds)
+  LIBS bcnav_controller bcnav_hal_loopback bcnav_hal_dds bcnav_test_process)
 add_dependencies(test_controller_alloc bcnav-sim)

@@ -142,8 +142,20 @@ TEST(Experiment, SmokeProtocolRunsEveryRunAndWritesResults) {
     const std::string w = out + "/b8/seed1/weights/after_cycle" + std::to_string(c) + ".bcnw";
     EXPECT_TRUE(fs::exists(w) && fs::file_size(w) > 0) << w;
   }
-  EXPECT_TRUE(fs::exists(out + "/config.json"));
-  EXPECT_EQ(load_json(out + "/config.json")["runs"].size(), runs.size());
+  // config.json: only what the manifest lacks - the jobs' domains, each run's seeds and
+  // command lines - in the manifest's run order.
+  ASSERT_TRUE(fs::exists(out + "/config.json"));
+  const json config = load_json(out + "/config.json");
+  EXPECT_EQ(config.at("domains"), json({domain, second}));
+  EXPECT_FALSE(config.contains("protocol")) << "the manifest's";
+  ASSERT_EQ(config.at("runs").size(), runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const json& c = config["runs"][i];
+    EXPECT_EQ(c.at("id"), runs[i]["id"]);
+    EXPECT_TRUE(c.at("controller_seed").is_number_unsigned()) << c["id"];
+    for (const char* args : {"record_args", "controller_args", "sim_args"})
+      EXPECT_FALSE(c.at(args).empty()) << c["id"] << " " << args;
+  }
 
   // Results over the runs (tools/analysis), and the report when it is built.
   const std::string output = read_file(log);

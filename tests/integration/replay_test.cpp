@@ -17,6 +17,7 @@
 
 #include "bcnav_msgs/DriveCommandPubSubTypes.h"
 #include "bcnav_msgs/LaserScanPubSubTypes.h"
+#include "hal/replay/cdr_decode.hpp"
 #include "hal/replay/mcap_source.hpp"
 #include "hal/replay/tick_assembler.hpp"
 #include "support/child_process.hpp"
@@ -246,6 +247,71 @@ TEST_F(ReplayTest, TimedReplayRepublishesEverySensorSample) {
   EXPECT_GT(scans.front().second, 0u);
   EXPECT_NE(r.out.find("samples published, 0 refused"), std::string::npos) << r.out;
   std::printf("timed replay at 4x: %zu scans in %.2f s of wall time\n", scans.size(), wall_s);
+}
+
+// Paced by the samples' stamps (simulation time) rather than by when the recorder received
+// them: the replay sleeps until each sample is due, so no scan may arrive earlier than its
+// stamp offset divided by --rate (less the first one's delivery delay). The lockstep run it was
+// recorded from ran faster than real time, so log-time pacing would break that bound.
+TEST_F(ReplayTest, TimedReplayByStampsKeepsSimulationTime) {
+  constexpr double kRate = 4.0;
+  // The recording's own pace: log-time span of its scans against their stamp span.
+  std::int64_t stamp0 = -1, stamp1 = 0;
+  std::uint64_t log0 = 0, log1 = 0;
+  replay::McapSource file(path_);
+  file.read([&](const replay::RecordedMessage& m) {
+    if (m.topic != "bcnav/scan") return true;
+    msg::LaserScanPubSubType type;
+    msg::LaserScan scan;
+    replay::decode_cdr(type, path_, m, scan);
+    if (stamp0 < 0) {
+      stamp0 = scan.header().stamp_ns();
+      log0 = m.log_time_ns;
+    }
+    stamp1 = scan.header().stamp_ns();
+    log1 = m.log_time_ns;
+    return true;
+  });
+  const double stamp_span_s = static_cast<double>(stamp1 - stamp0) * 1e-9;
+  const double log_span_s = static_cast<double>(log1 - log0) * 1e-9;
+  if (log_span_s > 0.8 * stamp_span_s) {
+    GTEST_SKIP() << "the recorded lockstep run was not faster than real time (" << log_span_s
+                 << " s of log time for " << stamp_span_s << " s of stamps): the pacing "
+                 << "clocks cannot be told apart";
+  }
+
+  const int domain = test::test_domain(62);
+  std::vector<std::pair<std::int64_t, std::chrono::steady_clock::time_point>> scans;
+  std::mutex mutex;
+  wire::Participant participant({.domain = domain, .name = "replay-test-reader"});
+  wire::Reader<msg::LaserScanPubSubType> reader(
+      participant, wire::TopicId::kScan, [&](const msg::LaserScan& s, const wire::dds::SampleInfo&) {
+        std::lock_guard lock(mutex);
+        scans.emplace_back(s.header().stamp_ns(), std::chrono::steady_clock::now());
+      });
+  const ToolRun r = run_tool("bcnav-replay",
+                             {"dds", path_, "--domain", std::to_string(domain), "--clock", "stamp",
+                              "--rate", "4", "--topics", "scan", "--min-readers", "1"},
+                             "timed_stamp");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("paced by stamps, 0 clock restart(s)"), std::string::npos) << r.out;
+  std::this_thread::sleep_for(200ms);
+  std::lock_guard lock(mutex);
+  ASSERT_GE(scans.size(), 200u) << r.out;
+  const auto t0 = scans.front().second;
+  int early = 0;
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    EXPECT_GE(scans[i].first, scans[i - 1].first) << "out of order at " << i;
+    const double due_s = static_cast<double>(scans[i].first - scans.front().first) * 1e-9 / kRate;
+    const double got_s = std::chrono::duration<double>(scans[i].second - t0).count();
+    if (got_s < due_s - 0.1) ++early;
+  }
+  EXPECT_EQ(early, 0) << "scans arrived before their stamps were due at x" << kRate;
+  const double wall_s = std::chrono::duration<double>(scans.back().second - t0).count();
+  std::printf("stamp-paced replay at x4: %zu scans over %.2f s (stamps %.2f s / 4 = %.2f s; "
+              "log time %.2f s / 4 = %.2f s)\n",
+              scans.size(), wall_s, stamp_span_s, stamp_span_s / kRate, log_span_s,
+              log_span_s / kRate);
 }
 
 TEST_F(ReplayTest, ReplayToolDrivesAnUnchangedLockstepController) {

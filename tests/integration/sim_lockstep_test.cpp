@@ -72,8 +72,12 @@ TEST(SimLockstep, ExchangesTicksInOrderWithoutSkipping) {
 
   const std::string json = test::read_file(stats);
   EXPECT_EQ(json_int(json, "accepted"), kTicks) << json;
-  EXPECT_EQ(json_int(json, "duplicates"), 0) << json;
-  EXPECT_EQ(json_int(json, "stale"), 0) << json;
+  // Every answer is sent once, unless the simulation republished its tick twice after it (a
+  // first answer lost while the endpoints matched, or one that took longer than a resend
+  // period to arrive): a command refused as a duplicate or stale can only be such a repeat.
+  EXPECT_LE(json_int(json, "duplicates") + json_int(json, "stale"),
+            static_cast<long long>(st.answers_repeated))
+      << json;
   EXPECT_EQ(json_int(json, "lost"), 0) << json;
   EXPECT_EQ(json_int(json, "failed_writes"), 0) << json;
 }
@@ -114,8 +118,12 @@ TEST(SimLockstep, CountsDuplicatesGapsAndAPeerRestart) {
   EXPECT_EQ(json_int(json, "invalid"), 1) << json;
   // The second answer to tick 10 is a duplicate if it arrives before the simulation moved on,
   // stale if after (both are right; which one is a race). With the stale answer of tick 40
-  // there are exactly two refused answers. The unit tests pin each class exactly.
-  EXPECT_EQ(json_int(json, "duplicates") + json_int(json, "stale"), 2) << json;
+  // there are exactly two refused answers, plus any command the peer repeated because the
+  // simulation republished its tick twice after it (none unless an answer was lost or late).
+  // The unit tests pin each class exactly.
+  const long long refused = json_int(json, "duplicates") + json_int(json, "stale");
+  EXPECT_GE(refused, 2) << json;
+  EXPECT_LE(refused, 2 + static_cast<long long>(peer.stats().answers_repeated)) << json;
   EXPECT_GE(json_int(json, "stale"), 1) << json;
   EXPECT_EQ(json_int(json, "lost"), 1) << json;
   EXPECT_EQ(json_int(json, "peer_resets"), 1) << json;
@@ -133,11 +141,50 @@ TEST(SimLockstep, LateJoiningPeerIsServedByResend) {
   tools::LockstepPeer peer({.domain = domain, .want_camera = true});
   tools::TickSamples s;
   for (int i = 0; i < 20; ++i) {
-    ASSERT_TRUE(peer.next(s, 20s)) << test::read_file(log);
+    ASSERT_TRUE(peer.next(s, 20s))
+        << "no tick " << i << " (ticks repeated to the peer " << peer.stats().repeated_ticks
+        << ", answers repeated " << peer.stats().answers_repeated << "); sim log:\n"
+        << test::read_file(log);
     EXPECT_EQ(s.tick.tick(), static_cast<std::uint64_t>(i));
     peer.answer(s.tick.tick(), 0.0, 0.0);
   }
   EXPECT_EQ(sim.wait(20s), 0) << test::read_file(log);
+}
+
+// Matching is two-sided: an answer written before the simulation's drive reader and the peer's
+// writer had matched each other is lost for good (volatile). The simulation republishes the
+// tick, and the peer must answer it again, or both wait for ever (this flaked in the tests
+// above, about once in 20 suite runs on a loaded machine). The loss is injected here, at tick
+// 0 (where matching loses it) and at tick 10.
+TEST(SimLockstep, PeerRepeatsAnAnswerTheSimulationNeverGot) {
+  const int domain = test::test_domain(4);
+  const std::string stats = temp_path("lost_answer_stats.json");
+  const std::string log = temp_path("lost_answer_sim.log");
+  tools::LockstepPeer peer({.domain = domain, .want_camera = false});
+  ChildProcess sim("bcnav-sim",
+                   {"--domain", std::to_string(domain), "--duration", "1", "--resend-after", "0.2",
+                    "--stats", stats, "--quiet"},
+                   log);
+  tools::TickSamples s;
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(peer.next(s, 20s)) << "no tick " << i << "; sim log:\n" << test::read_file(log);
+    ASSERT_EQ(s.tick.tick(), static_cast<std::uint64_t>(i));
+    if (i == 0 || i == 10) peer.inject_lost_command();
+    peer.answer(s.tick.tick(), 0.2, 0.0);
+  }
+  ASSERT_EQ(sim.wait(20s), 0) << test::read_file(log);
+  const auto st = peer.stats();
+  EXPECT_GE(st.answers_repeated, 2u);
+  const std::string json = test::read_file(stats);
+  EXPECT_EQ(json_int(json, "accepted"), 20) << json;
+  // Tick 10's lost command left a gap in the seq; tick 0's was before the first one received.
+  EXPECT_EQ(json_int(json, "lost"), 1) << json;
+  // The peer repeats an answer once the tick came twice more: two resends per lost answer.
+  EXPECT_GE(json_int(json, "resends"), 4) << json;
+  // One repeat per lost answer is the one accepted; any other is refused.
+  EXPECT_LE(json_int(json, "duplicates") + json_int(json, "stale"),
+            static_cast<long long>(st.answers_repeated) - 2)
+      << json;
 }
 
 // Drives one lockstep run and returns a digest of everything the simulation published.
@@ -156,7 +203,11 @@ std::uint64_t lockstep_run_digest(int domain, const std::string& log, int seed, 
   };
   tools::TickSamples s;
   for (int i = 0; i < 120; ++i) {
-    if (!peer.next(s, 20s)) return 0;
+    if (!peer.next(s, 20s)) {
+      ADD_FAILURE() << "seed " << seed << (slow ? " (slow)" : "") << ": no tick " << i
+                    << " (answers repeated " << peer.stats().answers_repeated << ")";
+      return 0;
+    }
     mix(s.scan.ranges_m().data(), s.scan.count() * sizeof(float));
     const double pose[3] = {s.pose.x_m(), s.pose.y_m(), s.pose.yaw_rad()};
     mix(pose, sizeof(pose));
@@ -165,7 +216,11 @@ std::uint64_t lockstep_run_digest(int domain, const std::string& log, int seed, 
     // A drive that bumps into things: contacts are part of what must repeat.
     peer.answer(s.tick.tick(), 1.0, (i / 20) % 2 == 0 ? 0.0 : 0.8);
   }
-  if (sim.wait(20s) != 0) return 0;
+  if (const auto code = sim.wait(20s); code != 0) {
+    ADD_FAILURE() << "seed " << seed << (slow ? " (slow)" : "") << ": bcnav-sim "
+                  << (code ? "exited with " + std::to_string(*code) : std::string("did not stop"));
+    return 0;
+  }
   return h;
 }
 

@@ -81,7 +81,7 @@ struct EpisodeMetrics {
   int contacts = 0;  // CONTACT_BEGIN samples
   double distance_m = 0;
   double contacts_per_100m = 0;  // contacts / distance * 100; 0 contacts -> 0; distance 0 and
-                                 // contacts > 0 -> +inf (JSON writes null)
+                                 // contacts > 0 -> +inf (results.json: "inf")
   int interventions = 0;
   double blocked_s = 0;            // blocked_seconds(poses)
   double blocked_fraction = 0;     // blocked_s / duration_s

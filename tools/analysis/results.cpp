@@ -1,11 +1,12 @@
 // compute_results: every run of the manifest read back (tracks, metrics), aggregated per
 // (variant, seed, world) and per variant, checked against the targets and the paper's
-// claims; write_results / format_results_table present them. Verdicts are computed from the
-// measured numbers only.
+// claims; write_results / format_results_table present them, read_results reads results.json
+// back. Verdicts are computed from the measured numbers only.
 #include "analysis/results.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,8 +15,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <tuple>
 #include <stdexcept>
+#include <string_view>
+#include <tuple>
+#include <type_traits>
 
 #include "world/world_loader.hpp"
 
@@ -182,7 +185,7 @@ void add_targets(Results& r) {
       t.metric = metric;
       t.target = target;
       t.evaluated = g != nullptr;
-      t.measured = g ? measured : 0.0;
+      t.measured = g ? measured : std::numeric_limits<double>::quiet_NaN();
       t.pass = g != nullptr && pass;
       r.targets.push_back(t);
     };
@@ -389,35 +392,228 @@ Results compute_results(const Manifest& m, const std::string& experiment_dir) {
   return r;
 }
 
+// results.json. nlohmann's macros convert a double with its own rule, which cannot read back
+// the null it writes for NaN and infinity; so the structs with doubles list their members once
+// in a fields() function that the writer and the reader share, every double going through
+// encode/decode below, and so does Results, so that an error says which group or episode it is
+// in. The structs of strings only use the macros.
+
 namespace {
 
-json group_json(const GroupResult& g) {
-  return json{{"variant", g.variant}, {"seed", g.seed}, {"world", g.world},
-              {"episodes", g.episodes}, {"collision_free", g.collision_free},
-              {"collision_free_fraction", g.collision_free_fraction}, {"frames", g.frames},
-              {"mse", g.mse}, {"front_mse", g.front_mse}, {"baseline_mean_mse", g.baseline_mean_mse},
-              {"per_cell_mse", g.per_cell_mse}, {"contacts", g.contacts},
-              {"distance_m", g.distance_m}, {"contacts_per_100m", g.contacts_per_100m},
-              {"interventions", g.interventions}, {"duration_s", g.duration_s},
-              {"blocked_s", g.blocked_s}, {"blocked_fraction", g.blocked_fraction},
-              {"coverage", g.coverage}};
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A value of results.json that cannot be read, and where it is, e.g. "groups[1].mse".
+class FieldError : public std::runtime_error {
+ public:
+  FieldError(const std::string& where, const std::string& why)
+      : std::runtime_error(where + ": " + why), where_(where), why_(why) {}
+  // The same error seen from one level out: `outer` is a key or an array index "[i]".
+  FieldError inside(const std::string& outer) const {
+    return {outer + (where_.front() == '[' ? "" : ".") + where_, why_};
+  }
+
+ private:
+  std::string where_, why_;
+};
+
+// Runs `read`; what it throws is located at `where`.
+template <class Read>
+void located(const std::string& where, Read&& read) {
+  try {
+    read();
+  } catch (const FieldError& e) {
+    throw e.inside(where);
+  } catch (const std::exception& e) {
+    throw FieldError(where, e.what());
+  }
 }
 
-json episode_json(const EpisodeResult& e) {
-  const EpisodeMetrics& m = e.metrics;
-  return json{{"run", e.run_id}, {"variant", e.variant}, {"seed", e.seed}, {"world", e.world},
-              {"episode", e.episode}, {"duration_s", m.duration_s}, {"frames", m.frames},
-              {"cells", m.cell_count}, {"mse", m.mse}, {"stored_mse", m.stored_mse},
-              {"per_cell_mse", m.per_cell_mse}, {"front_cells", m.front},
-              {"front_mse", m.front_mse}, {"baseline_mean_mse", m.baseline_mean_mse},
-              {"contacts", m.contacts}, {"distance_m", m.distance_m},
-              {"contacts_per_100m", m.contacts_per_100m}, {"interventions", m.interventions},
-              {"blocked_s", m.blocked_s}, {"blocked_fraction", m.blocked_fraction},
-              {"commanded_blocked_s", m.commanded_blocked_s},
-              {"coverage", m.coverage.fraction}, {"coverage_cells", m.coverage.visited},
-              {"reachable_cells", m.coverage.reachable}, {"collision_free", m.collision_free},
-              {"damage", e.damage}};
+// The rule for doubles (results.hpp): NaN <-> null, +-infinity <-> "inf" / "-inf".
+json encode(double v) {
+  if (std::isnan(v)) return nullptr;
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
 }
+template <class T>
+json encode(const T& v) {
+  return v;
+}
+template <class T>
+json encode(const std::vector<T>& v) {
+  json a = json::array();
+  for (const T& x : v) a.push_back(encode(x));
+  return a;
+}
+
+void decode(const json& j, std::string_view key, double& v) {
+  if (j.is_number()) {
+    v = j.get<double>();
+  } else if (j.is_null()) {
+    // NaN; but contacts/100 m is never NaN, and a null there is the +inf of a file written
+    // before infinities were written as "inf" (results.hpp).
+    v = key == "contacts_per_100m" ? kInf : kNaN;
+  } else if (j == "inf" || j == "-inf") {
+    v = j == "inf" ? kInf : -kInf;
+  } else {
+    throw std::runtime_error("expected a number, null, \"inf\" or \"-inf\", got " + j.dump());
+  }
+}
+template <class T>
+void decode(const json& j, std::string_view, T& v) {
+  j.get_to(v);
+}
+template <class T>
+void decode(const json& j, std::string_view key, std::vector<T>& v) {
+  if (!j.is_array())
+    throw std::runtime_error(std::string("expected an array, got ") + j.type_name());
+  v.resize(j.size());
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    located("[" + std::to_string(i) + "]", [&] { decode(j[i], key, v[i]); });
+  }
+}
+
+// Each struct's members under their keys, for the struct const (writing) or not (reading).
+template <class T, class S>
+concept Either = std::same_as<std::remove_const_t<T>, S>;
+
+template <Either<GroupResult> G, class F>
+void fields(G& g, F&& f) {
+  f("variant", g.variant);
+  f("seed", g.seed);
+  f("world", g.world);
+  f("episodes", g.episodes);
+  f("collision_free", g.collision_free);
+  f("collision_free_fraction", g.collision_free_fraction);
+  f("frames", g.frames);
+  f("mse", g.mse);
+  f("front_mse", g.front_mse);
+  f("baseline_mean_mse", g.baseline_mean_mse);
+  f("per_cell_mse", g.per_cell_mse);
+  f("contacts", g.contacts);
+  f("distance_m", g.distance_m);
+  f("contacts_per_100m", g.contacts_per_100m);
+  f("interventions", g.interventions);
+  f("duration_s", g.duration_s);
+  f("blocked_s", g.blocked_s);
+  f("blocked_fraction", g.blocked_fraction);
+  f("coverage", g.coverage);
+}
+
+// An episode's metrics sit beside its identity, under the names results.json has always had.
+template <Either<EpisodeResult> E, class F>
+void fields(E& e, F&& f) {
+  auto& m = e.metrics;
+  f("run", e.run_id);
+  f("variant", e.variant);
+  f("seed", e.seed);
+  f("world", e.world);
+  f("episode", e.episode);
+  f("duration_s", m.duration_s);
+  f("frames", m.frames);
+  f("cells", m.cell_count);
+  f("mse", m.mse);
+  f("stored_mse", m.stored_mse);
+  f("per_cell_mse", m.per_cell_mse);
+  f("front_cells", m.front);
+  f("front_mse", m.front_mse);
+  f("baseline_mean_mse", m.baseline_mean_mse);
+  f("contacts", m.contacts);
+  f("distance_m", m.distance_m);
+  f("contacts_per_100m", m.contacts_per_100m);
+  f("interventions", m.interventions);
+  f("blocked_s", m.blocked_s);
+  f("blocked_fraction", m.blocked_fraction);
+  f("commanded_blocked_s", m.commanded_blocked_s);
+  f("coverage", m.coverage.fraction);
+  f("coverage_cells", m.coverage.visited);
+  f("reachable_cells", m.coverage.reachable);
+  f("collision_free", m.collision_free);
+  f("damage", e.damage);
+}
+
+template <Either<TrainingResult> T, class F>
+void fields(T& t, F&& f) {
+  f("variant", t.variant);
+  f("seed", t.seed);
+  f("cycle", t.cycle);
+  f("runs", t.runs);
+  f("samples", t.samples);
+  f("mean_loss", t.mean_loss);
+  f("first10_loss", t.first10_loss);
+  f("last10_loss", t.last10_loss);
+  f("interventions", t.interventions);
+  f("contacts", t.contacts);
+  f("distance_m", t.distance_m);
+}
+
+template <Either<TargetCheck> T, class F>
+void fields(T& t, F&& f) {
+  f("variant", t.variant);
+  f("metric", t.metric);
+  f("target", t.target);
+  f("measured", t.measured);
+  f("evaluated", t.evaluated);
+  f("pass", t.pass);
+}
+
+template <Either<Results> R, class F>
+void fields(R& r, F&& f) {
+  f("protocol", r.protocol);
+  f("started_utc", r.started_utc);
+  f("bcnav_version", r.bcnav_version);
+  f("bcnav_revision", r.bcnav_revision);
+  f("runs_total", r.runs_total);
+  f("runs_used", r.runs_used);
+  f("skipped", r.skipped);
+  f("episodes", r.episodes);
+  f("groups", r.groups);
+  f("variants", r.variants);
+  f("training", r.training);
+  f("targets", r.targets);
+  f("claims", r.claims);
+  f("notes", r.notes);
+}
+
+template <class S>
+void write_fields(json& j, const S& s) {
+  j = json::object();
+  fields(s, [&](const char* key, const auto& member) { j[key] = encode(member); });
+}
+
+template <class S>
+void read_fields(const json& j, S& s) {
+  if (!j.is_object())
+    throw std::runtime_error(std::string("expected an object, got ") + j.type_name());
+  fields(s, [&](const char* key, auto& member) {
+    located(key, [&] {
+      const auto it = j.find(key);
+      if (it == j.end()) throw std::runtime_error("missing");
+      decode(*it, key, member);
+    });
+  });
+}
+
+}  // namespace
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SkippedRun, id, status, error)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ClaimCheck, claim, evidence, verdict)
+
+// The structs with a fields() list; nlohmann finds these by argument-dependent lookup.
+template <class S>
+concept Listed = std::same_as<S, GroupResult> || std::same_as<S, EpisodeResult> ||
+    std::same_as<S, TrainingResult> || std::same_as<S, TargetCheck> || std::same_as<S, Results>;
+
+template <Listed S>
+void to_json(json& j, const S& s) {
+  write_fields(j, s);
+}
+template <Listed S>
+void from_json(const json& j, S& s) {
+  read_fields(j, s);
+}
+
+namespace {
 
 void write_file(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
@@ -435,44 +631,7 @@ std::string seed_text(std::uint64_t s) { return s == 0 ? "all" : std::to_string(
 }  // namespace
 
 void write_results(const Results& r, const std::string& experiment_dir) {
-  json j;
-  j["protocol"] = r.protocol;
-  j["started_utc"] = r.started_utc;
-  j["bcnav_version"] = r.bcnav_version;
-  j["bcnav_revision"] = r.bcnav_revision;
-  j["runs_total"] = r.runs_total;
-  j["runs_used"] = r.runs_used;
-  j["skipped"] = json::array();
-  for (const SkippedRun& s : r.skipped) {
-    j["skipped"].push_back({{"id", s.id}, {"status", s.status}, {"error", s.error}});
-  }
-  j["episodes"] = json::array();
-  for (const EpisodeResult& e : r.episodes) j["episodes"].push_back(episode_json(e));
-  j["groups"] = json::array();
-  for (const GroupResult& g : r.groups) j["groups"].push_back(group_json(g));
-  j["variants"] = json::array();
-  for (const GroupResult& g : r.variants) j["variants"].push_back(group_json(g));
-  j["training"] = json::array();
-  for (const TrainingResult& t : r.training) {
-    j["training"].push_back({{"variant", t.variant}, {"seed", t.seed}, {"cycle", t.cycle},
-                             {"runs", t.runs}, {"samples", t.samples}, {"mean_loss", t.mean_loss},
-                             {"first10_loss", t.first10_loss}, {"last10_loss", t.last10_loss},
-                             {"interventions", t.interventions}, {"contacts", t.contacts},
-                             {"distance_m", t.distance_m}});
-  }
-  j["targets"] = json::array();
-  for (const TargetCheck& t : r.targets) {
-    j["targets"].push_back({{"variant", t.variant}, {"metric", t.metric}, {"target", t.target},
-                            {"measured", t.evaluated ? json(t.measured) : json(nullptr)},
-                            {"evaluated", t.evaluated}, {"pass", t.pass}});
-  }
-  j["claims"] = json::array();
-  for (const ClaimCheck& c : r.claims) {
-    j["claims"].push_back({{"claim", c.claim}, {"evidence", c.evidence}, {"verdict", c.verdict}});
-  }
-  j["notes"] = r.notes;
-  // Non-finite numbers (contacts/100 m with no distance) are written as null by nlohmann.
-  write_file((fs::path(experiment_dir) / "results.json").string(), j.dump(2) + "\n");
+  write_file((fs::path(experiment_dir) / "results.json").string(), json(r).dump(2) + "\n");
 
   std::ostringstream md;
   md << "# Results\n\nProtocol `" << r.protocol << "`, started " << r.started_utc << ", bcnav "
@@ -519,6 +678,16 @@ void write_results(const Results& r, const std::string& experiment_dir) {
   md << "\n## Definitions\n\n";
   for (const std::string& n : r.notes) md << "- " << n << "\n";
   write_file((fs::path(experiment_dir) / "results.md").string(), md.str());
+}
+
+Results read_results(const std::string& results_json) {
+  std::ifstream in(results_json);
+  if (!in) throw std::runtime_error(results_json + ": cannot open the results");
+  try {
+    return json::parse(in).get<Results>();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(results_json + ": not valid results: " + e.what());
+  }
 }
 
 std::string format_results_table(const Results& r) {

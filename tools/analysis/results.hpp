@@ -80,7 +80,7 @@ struct TargetCheck {
   std::string variant;
   std::string metric;     // "contacts_per_100m", "collision_free_fraction", "mse"
   std::string target;     // e.g. "<= 1"
-  double measured = 0;
+  double measured = 0;    // NaN when not evaluated
   bool evaluated = false;  // false: no test episode of this variant
   bool pass = false;
 };
@@ -112,7 +112,18 @@ struct Results {
 // did not finish are listed as such, never silently dropped.
 Results compute_results(const Manifest& m, const std::string& experiment_dir);
 // results.json and results.md into `experiment_dir`.
+//
+// results.json holds every field of `Results`, one writer and one reader for both. JSON has
+// no NaN and no infinity, so a double that is not finite is written as null (NaN: no value,
+// e.g. the measured value of a target not evaluated) or as the string "inf" / "-inf", and
+// read back as the same value. One exception, for files written before infinities were
+// written as "inf": a null contacts_per_100m reads as +inf (contacts with no distance, the
+// only value that ratio had that JSON cannot hold; it is never NaN).
 void write_results(const Results& r, const std::string& experiment_dir);
+// results.json as write_results wrote it. Every field must be there; throws
+// std::runtime_error naming the file and what is wrong (cannot open, not JSON, a field
+// missing or of the wrong type).
+Results read_results(const std::string& results_json);
 // The table printed at the end of bcnav-experiment (plain text, fits 120 columns).
 std::string format_results_table(const Results& r);
 

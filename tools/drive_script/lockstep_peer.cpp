@@ -123,7 +123,16 @@ void LockstepPeer::on_tick(const msg::SimTick& t) {
   if (newest_tick_) {
     if (t.tick() == *newest_tick_) {
       ++stats_.repeated_ticks;
-      return;  // republished while waiting for us; we already have it queued or answered
+      // Republished while waiting for us; we already have it queued or answered. Answered: the
+      // first repeat since our write can be the SimTick of the very resend whose samples
+      // completed the tick for us (written before our answer arrived); a second one means the
+      // simulation does not have it (or our answer took longer than a resend period to arrive:
+      // the simulation then counts the repeat as a duplicate or stale, which is harmless).
+      if (last_command_ && last_command_->answers_tick == t.tick() && ++repeats_since_write_ >= 2) {
+        repeat_due_ = true;
+        cv_.notify_all();
+      }
+      return;
     }
     if (t.tick() < *newest_tick_) {
       ++stats_.backwards_ticks;
@@ -132,6 +141,7 @@ void LockstepPeer::on_tick(const msg::SimTick& t) {
     if (t.tick() > *newest_tick_ + 1) stats_.skipped_ticks += t.tick() - *newest_tick_ - 1;
   }
   newest_tick_ = t.tick();
+  repeat_due_ = false;  // the simulation moved on: it has our answer
   ticks_.push_back(t);
   cv_.notify_all();
 }
@@ -140,6 +150,16 @@ bool LockstepPeer::next(TickSamples& out, std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
+    if (repeat_due_) {
+      repeat_due_ = false;
+      repeats_since_write_ = 0;
+      ++stats_.answers_repeated;
+      const Command c = *last_command_;
+      lock.unlock();
+      write(c);
+      lock.lock();
+      continue;
+    }
     if (!ticks_.empty()) {
       const msg::SimTick& t = ticks_.front();
       const std::int64_t stamp = t.header().stamp_ns();
@@ -202,26 +222,49 @@ void LockstepPeer::answer(std::uint64_t tick, double linear_mps, double angular_
     std::lock_guard lock(mutex_);
     stamp = delivered_stamp_;
   }
-  dds_->drive.publish([&](msg::DriveCommand& c) {
-    c.header().stamp_ns(stamp);  // the peer's clock is the simulation's
-    c.answers_tick(tick);
-    c.linear_mps(linear_mps);
-    c.angular_rps(angular_rps);
-    c.session(session_);
-    c.flags(stop ? msg::DRIVE_FLAG_STOP : 0);
-  });
+  // The peer's clock is the simulation's.
+  send_command({.stamp_ns = stamp,
+                .answers_tick = tick,
+                .linear_mps = linear_mps,
+                .angular_rps = angular_rps,
+                .session = session_,
+                .flags = stop ? msg::DRIVE_FLAG_STOP : std::uint8_t{0}});
 }
 
 void LockstepPeer::send(std::uint64_t answers_tick, double linear_mps, double angular_rps,
                         std::uint32_t session, bool skip_seq) {
   if (skip_seq) dds_->drive.inject_seq_gap(1);
-  dds_->drive.publish([&](msg::DriveCommand& c) {
-    c.header().stamp_ns(0);
-    c.answers_tick(answers_tick);
-    c.linear_mps(linear_mps);
-    c.angular_rps(angular_rps);
-    c.session(session);
-    c.flags(0);
+  send_command({.stamp_ns = 0,
+                .answers_tick = answers_tick,
+                .linear_mps = linear_mps,
+                .angular_rps = angular_rps,
+                .session = session,
+                .flags = 0});
+}
+
+void LockstepPeer::send_command(const Command& c) {
+  {
+    std::lock_guard lock(mutex_);
+    last_command_ = c;
+    repeats_since_write_ = 0;
+    repeat_due_ = false;
+  }
+  write(c);
+}
+
+void LockstepPeer::write(const Command& c) {
+  if (lose_next_command_) {
+    lose_next_command_ = false;
+    dds_->drive.inject_seq_gap(1);  // its seq is used up, as a sample lost on the wire
+    return;
+  }
+  dds_->drive.publish([&](msg::DriveCommand& m) {
+    m.header().stamp_ns(c.stamp_ns);
+    m.answers_tick(c.answers_tick);
+    m.linear_mps(c.linear_mps);
+    m.angular_rps(c.angular_rps);
+    m.session(c.session);
+    m.flags(c.flags);
   });
 }
 

@@ -1,6 +1,11 @@
 // A minimal lockstep peer of bcnav-sim: receives each tick's samples, checks them (order,
 // stamps, sequence numbers) and answers with a drive command. Used by bcnav-drive-script, the
 // integration tests and the lockstep benchmark; the real controller has its own HAL.
+//
+// Like the controller's DDS board, the peer writes its last command again when the simulation
+// keeps republishing the tick that command answers: matching is two-sided, and a command
+// written before the simulation's drive reader and our writer had matched each other is lost
+// for good (volatile), which would leave both sides waiting for ever (docs/topics.md).
 #pragma once
 
 #include <chrono>
@@ -37,6 +42,7 @@ struct PeerStats {
   std::uint64_t stamp_errors = 0;      // tick stamp != tick * period
   std::uint64_t seq_gaps = 0;          // missing header.seq values, over all topics
   std::uint64_t incomplete_ticks = 0;  // ticks given up: a listed sample never arrived
+  std::uint64_t answers_repeated = 0;  // commands written again: their tick kept coming back
   std::uint64_t scans = 0, poses = 0, frames = 0, contacts = 0, clocks = 0;
 };
 
@@ -53,14 +59,21 @@ class LockstepPeer {
   LockstepPeer& operator=(const LockstepPeer&) = delete;
 
   // Waits up to `timeout` for the next tick after the last one delivered, and for every sample
-  // the tick says was published with its stamp. Returns false on time-out.
+  // the tick says was published with its stamp. Returns false on time-out. While it waits it
+  // writes the last command again if the simulation republished the tick it answers twice
+  // since that command was written (PeerStats::answers_repeated): the peer is driven from one
+  // thread, and this is where that thread waits for the simulation.
   bool next(TickSamples& out, std::chrono::milliseconds timeout);
 
   // Answers `tick` with a velocity command.
   void answer(std::uint64_t tick, double linear_mps, double angular_rps, bool stop = false);
-  // Publishes a command with explicit fields (tests of the simulation's bookkeeping).
+  // Publishes a command with explicit fields (tests of the simulation's bookkeeping). It is the
+  // last command as much as an answer() is, and repeated the same way.
   void send(std::uint64_t answers_tick, double linear_mps, double angular_rps,
             std::uint32_t session, bool skip_seq = false);
+  // Fault injection for tests: the next command is taken as written but never reaches the wire
+  // (its seq is used up), as if written before the simulation's drive reader had matched.
+  void inject_lost_command() { lose_next_command_ = true; }
 
   std::uint32_t session() const { return session_; }
   PeerStats stats() const;
@@ -69,8 +82,19 @@ class LockstepPeer {
 
  private:
   struct Dds;
+  struct Command {
+    std::int64_t stamp_ns = 0;
+    std::uint64_t answers_tick = 0;
+    double linear_mps = 0.0;
+    double angular_rps = 0.0;
+    std::uint32_t session = 0;
+    std::uint8_t flags = 0;
+  };
   void on_tick(const msg::SimTick& t);
   void check_seq(int stream, std::uint64_t seq);  // with mutex_ held
+  // On the caller's thread, without mutex_: `c` becomes the last command, then is written.
+  void send_command(const Command& c);
+  void write(const Command& c);
 
   std::uint32_t session_;
   mutable std::mutex mutex_;
@@ -85,6 +109,10 @@ class LockstepPeer {
   std::int64_t delivered_stamp_ = 0;
   std::uint64_t last_seq_[5] = {};
   bool seen_[5] = {};
+  std::optional<Command> last_command_;
+  int repeats_since_write_ = 0;     // SimTicks repeating last_command_'s tick since it was written
+  bool repeat_due_ = false;         // next() writes last_command_ again
+  bool lose_next_command_ = false;  // caller's thread only
   PeerStats stats_;
   std::unique_ptr<Dds> dds_;  // last: its listeners use the members above
 };

@@ -2,7 +2,8 @@
 # episodes in the test worlds, with the laser and blind baselines) over separate bcnav-sim,
 # bcnav-controller and bcnav-record processes on a DDS domain of its own.
 #
-# bcnav_experiment_plan: the protocol as a pure list of runs (unit-tested).
+# bcnav_experiment_plan: the protocol as a pure list of runs (unit-tested). The children and
+# the --domain auto claim are tools/common's (bcnav_process), shared with the tests.
 add_library(bcnav_experiment_plan STATIC protocol.cpp)
 target_include_directories(bcnav_experiment_plan PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(bcnav_experiment_plan PUBLIC bcnav_analysis)
@@ -10,14 +11,13 @@ bcnav_project_target(bcnav_experiment_plan)
 
 add_executable(bcnav-experiment
   main.cpp          # options, the loop over runs, manifest, results, report
-  domain.cpp        # --domain auto: a lock-file claimed domain
-  process.cpp       # a child: posix_spawn in its own process group, log, signals
+  config.cpp        # config.json: the options and command lines the manifest lacks
   monitor.cpp       # the experiment's DDS reader of clock, drive and status
   run_executor.cpp  # one run: start order, supervision, stop
   scheduler.cpp     # the runs on --jobs side by side, dependencies first
   progress.cpp)     # the progress line
-target_link_libraries(bcnav-experiment PRIVATE bcnav_experiment_plan bcnav_analysis bcnav_wire
-                      bcnav_hal bcnav_sim_world bcnav_version opencv_core CLI11::CLI11
+target_link_libraries(bcnav-experiment PRIVATE bcnav_experiment_plan bcnav_analysis bcnav_process
+                      bcnav_wire bcnav_hal bcnav_sim_world bcnav_version opencv_core CLI11::CLI11
                       Threads::Threads)
 target_compile_definitions(bcnav-experiment PRIVATE
                            BCNAV_SIMBODY_VERSION="${Simbody_VERSION}")

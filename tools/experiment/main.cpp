@@ -9,9 +9,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <opencv2/core/version.hpp>
 #include <set>
 #include <sstream>
@@ -22,9 +20,10 @@
 #include "analysis/manifest.hpp"
 #include "analysis/results.hpp"
 #include "bcnav_version.hpp"
-#include "experiment/domain.hpp"
+#include "common/child.hpp"
+#include "common/domain_claim.hpp"
+#include "experiment/config.hpp"
 #include "experiment/monitor.hpp"
-#include "experiment/process.hpp"
 #include "experiment/progress.hpp"
 #include "experiment/protocol.hpp"
 #include "experiment/run_executor.hpp"
@@ -68,43 +67,6 @@ int spawn_count(const std::string& world) {
   }
 }
 
-void write_config(const ex::Config& c, const std::vector<ex::PlannedRun>& runs,
-                  const std::vector<int>& domains, const std::string& out,
-                  const std::string& bin_dir, const std::string& command) {
-  nlohmann::json j;
-  j["command"] = command;
-  j["protocol"] = c.protocol;
-  j["segment_s"] = c.times.segment_s;
-  j["test_episode_s"] = c.times.test_episode_s;
-  j["episodes_per_world"] = c.times.episodes_per_world;
-  j["cycles"] = c.cycles;
-  j["train_worlds"] = c.train_worlds;
-  j["test_worlds"] = c.test_worlds;
-  j["cells"] = c.cells;
-  j["seeds"] = c.seeds;
-  j["infer"] = c.infer;
-  j["policy"] = c.policy;
-  j["baselines"] = c.baselines;
-  j["record"] = c.record ? "all" : "none";
-  // The runs' command lines below name the first; a run on another job goes on that job's
-  // domain instead (its folder's commands.txt has the lines as run).
-  j["domains"] = domains;
-  j["bin_dir"] = bin_dir;
-  j["cwd_of_runs"] = out;
-  for (const auto& r : runs) {
-    nlohmann::json e;
-    e["id"] = r.entry.id;
-    e["controller_seed"] = r.controller_seed;
-    e["sim_seed"] = r.sim_seed;
-    e["bcnav-record"] = r.record_args;
-    e["bcnav-controller"] = r.controller_args;
-    e["bcnav-sim"] = r.sim_args;
-    if (!r.copy_weights_to.empty()) e["weights_copied_to"] = r.copy_weights_to;
-    j["runs"].push_back(e);
-  }
-  std::ofstream(fs::path(out) / "config.json") << j.dump(2) << "\n";
-}
-
 // Results over what finished; never throws (a results bug must not hide the runs' outcome).
 // The report generator is looked for next to this binary (the same build), not in --bin-dir.
 void results_and_report(const an::Manifest& m, const std::string& out, const std::string& bin) {
@@ -122,7 +84,7 @@ void results_and_report(const an::Manifest& m, const std::string& out, const std
     const std::string log = out + "/report.log";
     std::printf("bcnav-report %s (it reads every recording again; Ctrl-C skips it)\n", out.c_str());
     std::fflush(stdout);
-    ex::Child child("bcnav-report", report, {out}, out, log);
+    bcnav::tools::Child child("bcnav-report", report, {out}, out, log);
     // No time limit: a paper-protocol folder holds 15 GB of recordings (about 10 min here).
     while (!child.wait_for(std::chrono::seconds(1)) && !bcnav::hal::stop_requested()) {
     }
@@ -232,7 +194,8 @@ int main(int argc, char** argv) {
   std::vector<int> domains;
   try {
     if (domain == "auto") {
-      for (int j = 0; j < jobs; ++j) domains.push_back(ex::claim_free_domain());
+      for (int j = 0; j < jobs; ++j)
+        domains.push_back(bcnav::tools::claim_domain(bcnav::tools::kExperimentDomains));
     } else {
       // N[,M...]: the jobs' domains; the ones not given follow the last one given.
       std::stringstream list(domain);
@@ -311,7 +274,8 @@ int main(int argc, char** argv) {
   }
   const std::string manifest_path = out_dir + "/experiment.json";
   an::write_manifest(m, manifest_path);
-  write_config(c, runs, domains, out_dir, bin_dir, command);
+  ex::write_config_file(ex::make_config_file(c, runs, domains, hang_s, out_dir, bin_dir),
+                        out_dir + "/config.json");
 
   std::string domain_list;
   for (int d : domains) domain_list += (domain_list.empty() ? "" : ",") + std::to_string(d);

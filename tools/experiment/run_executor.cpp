@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "experiment/process.hpp"
+#include "common/child.hpp"
 #include "hal/common/stop_signal.hpp"
 
 namespace bcnav::tools::experiment {

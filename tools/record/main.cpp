@@ -10,6 +10,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 #include "bcnav_version.hpp"
@@ -126,7 +127,9 @@ int main(int argc, char** argv) {
   app.add_option("--compression", compression, "chunk compression: zstd, lz4 or none")
       ->capture_default_str();
   app.add_option("--chunk-size", chunk_bytes, "uncompressed bytes per chunk")->capture_default_str();
-  app.add_option("--duration", duration_s, "stop after this many seconds (0 = until a signal)")
+  app.add_option("--duration", duration_s,
+                 "stop this many seconds after the first topic was subscribed (0 = until a "
+                 "signal); the wait for topics before that is --wait's")
       ->capture_default_str();
   app.add_option("--wait", wait_s,
                  "give up when no topic appeared after this many seconds (0 = wait until stopped)")
@@ -171,12 +174,20 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     const auto start = Clock::now();
     auto last_progress = start;
+    // --duration is the recording's length, so it counts from the first subscription: a
+    // recorder started beside a simulation that takes a while to appear (a loaded machine)
+    // still records that long.
+    std::optional<Clock::time_point> recording_since;
     std::vector<std::string> notes;
     bool timed_out = false;
     while (!hal::stop_requested()) {
       const auto now = Clock::now();
       const double elapsed = std::chrono::duration<double>(now - start).count();
-      if (duration_s > 0 && elapsed >= duration_s) break;
+      if (!recording_since && recorder.subscribed() > 0) recording_since = now;
+      if (duration_s > 0 && recording_since &&
+          std::chrono::duration<double>(now - *recording_since).count() >= duration_s) {
+        break;
+      }
       notes.clear();
       for (const std::string& t : recorder.poll(notes)) {
         if (!quiet) std::printf("[bcnav-record] recording %s\n", t.c_str());

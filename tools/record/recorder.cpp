@@ -5,6 +5,7 @@
 #include <future>
 #include <optional>
 
+#include "bcnav_introspect/idl_writer.hpp"
 #include "wire/schema_text.hpp"
 
 namespace bcnav::record {
@@ -97,30 +98,29 @@ std::vector<std::string> Recorder::poll(std::vector<std::string>& notes) {
 
   // 2. Resolve their types side by side (each may wait for TypeLookup up to the timeout), then
   // give each its schema and channel and release what it received meanwhile.
-  std::vector<std::future<void>> resolving;
+  std::vector<std::future<std::optional<introspect::ResolvedType>>> resolving;
   for (auto& [s, t] : fresh) {
-    Stream* stream = s;
-    const std::string type = stream->type_name;
-    resolving.push_back(std::async(std::launch::async, [this, type] {
-      participant_.types().resolve(type, options_.type_timeout);
+    resolving.push_back(std::async(std::launch::async, [this, type = s->type_name] {
+      return participant_.types().resolve(type, options_.type_timeout);
     }));
   }
-  for (auto& f : resolving) f.wait();
   std::vector<std::string> added;
-  for (auto& [s, t] : fresh) {
-    open_channel(*s, t, notes);
+  for (std::size_t i = 0; i < fresh.size(); ++i) {
+    auto& [s, t] = fresh[i];
+    open_channel(*s, t, resolving[i].get(), notes);
     added.push_back(s->topic);
   }
   return added;
 }
 
 void Recorder::open_channel(Stream& s, const introspect::TopicInfo& t,
+                            const std::optional<introspect::ResolvedType>& resolved,
                             std::vector<std::string>& notes) {
   // The schema: the IDL of the type as the wire describes it; bcnav's own IDL text only when
   // the type resolves nowhere (and this program knows it).
   std::string idl;
-  if (auto resolved = participant_.types().resolve(s.type_name, options_.type_timeout)) {
-    idl = participant_.types().idl_of(s.type_name, options_.type_timeout);
+  if (resolved) {
+    idl = introspect::to_idl(resolved->type);
     if (!idl.empty()) s.schema_source = introspect::to_string(resolved->source);
   }
   if (idl.empty()) {

@@ -13,12 +13,14 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "bcnav_introspect/participant.hpp"
 #include "bcnav_introspect/raw_reader.hpp"
+#include "bcnav_introspect/type_resolver.hpp"
 #include "mcap/mcap.hpp"
 #include "record/write_queue.hpp"
 
@@ -64,7 +66,10 @@ class Recorder {
  private:
   struct Stream;  // one recorded topic
   void on_sample(Stream& s, const introspect::RawSample& sample);
-  void open_channel(Stream& s, const introspect::TopicInfo& t, std::vector<std::string>& notes);
+  // `resolved`: the stream's type as resolve() found it (nullopt: it resolved nowhere).
+  void open_channel(Stream& s, const introspect::TopicInfo& t,
+                    const std::optional<introspect::ResolvedType>& resolved,
+                    std::vector<std::string>& notes);
 
   introspect::IntrospectionParticipant& participant_;
   mcap::Writer& writer_;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hal/replay/replay_timeline.hpp"
 #include "wire/topics.hpp"
 
 namespace bcnav::tools::replay {
@@ -16,15 +17,17 @@ int run_info(const std::string& path);
 struct TimedOptions {
   std::string path;
   int domain = 0;
-  double rate = 1.0;  // speed factor on the recorded log-time deltas
+  bcnav::replay::ReplayClock clock = bcnav::replay::ReplayClock::kLog;  // the recorded timing
+  double rate = 1.0;  // speed factor on the recorded time deltas
   bool loop = false;
-  double start_s = 0.0;  // from the first message's log time
+  double start_s = 0.0;  // seconds into the recording, on `clock`
   double end_s = 0.0;    // 0 = to the end
   std::vector<wire::TopicId> topics;
   int min_readers = 0;       // wait until every topic has this many matched readers
   double reader_wait_s = 10.0;  // ... for at most this long, then start anyway (and say so)
 };
-// dds FILE: the recorded topics again, with their recorded timing. Exit 0, or 1 on an error.
+// dds FILE: the recorded topics again, with their recorded timing (log time or stamps). Exit 0,
+// or 1 on an error.
 int run_timed(const TimedOptions& o, const std::atomic<bool>& stop);
 
 struct LockstepOptions {

@@ -29,6 +29,12 @@ int main(int argc, char** argv) {
   dds->add_option("--domain", timed.domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
+  std::string clock = "log";
+  dds->add_option("--clock", clock,
+                  "the recorded timing: log (when the recorder received each sample) or stamp "
+                  "(the samples' own stamps: simulation time for a lockstep run)")
+      ->check(CLI::IsMember({"log", "stamp"}))
+      ->capture_default_str();
   dds->add_option("--rate", timed.rate, "speed factor on the recorded timing")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -75,6 +81,7 @@ int main(int argc, char** argv) {
     }
     timed.topics.push_back(*id);
   }
+  timed.clock = *bcnav::replay::parse_replay_clock(clock);  // checked by IsMember above
   if (use_lockstep) {
     lockstep.path = timed.path;
     lockstep.domain = timed.domain;

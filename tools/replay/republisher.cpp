@@ -19,8 +19,11 @@ class Republisher final : public TopicRepublisher {
  public:
   Republisher(wire::Participant& p, wire::TopicId id)
       : writer_(p, id), decoded_(std::make_unique<typename PubSubType::type>()) {}
-  bool publish(const std::string& source, const bcnav::replay::RecordedMessage& m) override {
+  std::int64_t decode(const std::string& source, const bcnav::replay::RecordedMessage& m) override {
     bcnav::replay::decode_cdr(type_, source, m, *decoded_);
+    return decoded_->header().stamp_ns();  // every bcnav type begins with its SampleHeader
+  }
+  bool publish() override {
     return writer_.publish([&](typename PubSubType::type& s) { s = *decoded_; });
   }
   const wire::MatchCounter& matches() const override { return writer_; }

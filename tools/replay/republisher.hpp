@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,9 +19,12 @@ namespace bcnav::tools::replay {
 class TopicRepublisher {
  public:
   virtual ~TopicRepublisher() = default;
-  // Decodes `m` (throws bcnav::replay::ReplayError naming source, topic and index) and
-  // publishes it; false when the middleware refused the sample.
-  virtual bool publish(const std::string& source, const bcnav::replay::RecordedMessage& m) = 0;
+  // Decodes `m` into the sample to publish next (throws bcnav::replay::ReplayError naming
+  // source, topic and index) and returns its header stamp, for a replay paced by stamps.
+  virtual std::int64_t decode(const std::string& source,
+                              const bcnav::replay::RecordedMessage& m) = 0;
+  // Publishes the last decoded sample; false when the middleware refused it.
+  virtual bool publish() = 0;
   virtual const wire::MatchCounter& matches() const = 0;
   // Waits until every matched reliable reader acknowledged what was published, so nothing in
   // flight is lost when the program exits; false on timeout.

@@ -1,6 +1,7 @@
 // bcnav-replay dds FILE: the recorded topics republished with their recorded timing - for a
-// controller in real time, or tools that watch the topics. Messages are streamed from the file,
-// decoded and published when their (scaled) log-time offset is due.
+// controller in real time, or tools that watch the topics. Messages are streamed from the file
+// in log-time order, decoded and published when their (scaled) offset on the replay's clock is
+// due: log time by default, or the samples' stamps (--clock stamp).
 #include <cstdio>
 #include <map>
 #include <thread>
@@ -9,6 +10,7 @@
 #include "hal/common/monotonic.hpp"
 #include "hal/replay/log_time_order.hpp"
 #include "hal/replay/mcap_source.hpp"
+#include "hal/replay/replay_timeline.hpp"
 #include "republisher.hpp"
 
 namespace bcnav::tools::replay {
@@ -17,7 +19,8 @@ namespace {
 
 using hal::monotonic_ns;  // the host clock the boards use
 
-// How far out of log-time order a recorded message may be and still be replayed in its place.
+// How far out of log-time order a recorded message may be and still be replayed in its place;
+// on the stamp clock, a stamp further behind than this is a restarted simulation.
 constexpr std::uint64_t kReorderWindowNs = 2'000'000'000;
 
 // Sleeps until `t` in slices, so a signal stops a long gap in the recording promptly.
@@ -65,24 +68,25 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
       bcnav::replay::McapSource file(o.path);
       // The file's order is the recorder's, not always log-time order (docs/tools.md).
       bcnav::replay::LogTimeOrder source(file, kReorderWindowNs);
-      std::optional<std::uint64_t> first_log;
-      std::int64_t wall0 = 0;
+      const bool by_stamp = o.clock == bcnav::replay::ReplayClock::kStamp;
+      bcnav::replay::ReplayTimeline timeline =
+          by_stamp ? bcnav::replay::ReplayTimeline(static_cast<std::int64_t>(kReorderWindowNs))
+                   : bcnav::replay::ReplayTimeline();
+      std::optional<std::int64_t> wall0;
       source.read([&](const bcnav::replay::RecordedMessage& m) {
         if (stop.load()) return false;
-        if (!first_log) {
-          first_log = m.log_time_ns;
-          wall0 = monotonic_ns();
-        }
-        // Signed: a late message (before the first) is simply due at once.
+        const auto w = writers.find(std::string(m.topic));
+        if (w == writers.end()) return true;  // only the published topics make the time line
+        const std::int64_t stamp = w->second->decode(source.name(), m);
         const double at_s =
-            static_cast<double>(static_cast<std::int64_t>(m.log_time_ns - *first_log)) * 1e-9;
+            static_cast<double>(timeline.offset_ns(
+                by_stamp ? stamp : static_cast<std::int64_t>(m.log_time_ns))) * 1e-9;
         if (at_s < o.start_s) return true;
         if (o.end_s > 0.0 && at_s > o.end_s) return false;
-        const auto w = writers.find(std::string(m.topic));
-        if (w == writers.end()) return true;
-        const auto due = wall0 + static_cast<std::int64_t>((at_s - o.start_s) / o.rate * 1e9);
+        if (!wall0) wall0 = monotonic_ns();
+        const auto due = *wall0 + static_cast<std::int64_t>((at_s - o.start_s) / o.rate * 1e9);
         if (!sleep_until(due, stop)) return false;
-        (w->second->publish(source.name(), m) ? published : failed)++;
+        (w->second->publish() ? published : failed)++;
         return true;
       });
       for (const auto& d : source.damage()) {
@@ -91,11 +95,16 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
       }
       ++pass;
       std::printf("[bcnav-replay] pass %d: %llu samples published, %llu refused, %llu out of "
-                  "log-time order by more than %.0f s\n",
+                  "log-time order by more than %.0f s",
                   pass, static_cast<unsigned long long>(published),
                   static_cast<unsigned long long>(failed),
                   static_cast<unsigned long long>(source.late()),
                   static_cast<double>(kReorderWindowNs) * 1e-9);
+      if (by_stamp) {
+        std::printf(", paced by stamps, %llu clock restart(s)",
+                    static_cast<unsigned long long>(timeline.restarts()));
+      }
+      std::printf("\n");
       std::fflush(stdout);
     } while (o.loop && !stop.load());
     for (const auto& [name, w] : writers) {

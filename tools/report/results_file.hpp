@@ -23,10 +23,9 @@ struct ResultTables {
 // results.json). Throws std::runtime_error naming the file when results.json cannot be read.
 ResultTables load_or_compute_results(const analysis::Manifest& m, const std::string& dir);
 
-// The "groups" and "variants" of a results.json written by analysis::write_results. Every
-// field of a group must be present (std::runtime_error naming the file and the field
-// otherwise); null numbers (JSON has no infinity) read as +inf for contacts_per_100m (contacts
-// without distance) and NaN elsewhere.
+// The "groups" and "variants" of a results.json, read by analysis::read_results (the reader
+// of what analysis::write_results writes: every field present, non-finite numbers as
+// results.hpp says); std::runtime_error naming the file and what is wrong otherwise.
 ResultTables read_result_tables(const std::string& results_json);
 
 }  // namespace bcnav::tools::report

@@ -6,7 +6,7 @@
 
 #include "analysis/allocentric.hpp"
 #include "analysis/metrics.hpp"
-#include "unit/analysis/synthetic_run.hpp"
+#include "support/synthetic_run.hpp"
 #include "world/world_loader.hpp"
 
 namespace bcnav::tools::analysis {

@@ -2,8 +2,6 @@
 // of b8 and the laser baseline, training runs, and runs that failed or never ran.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -11,24 +9,25 @@
 
 #include "analysis/manifest.hpp"
 #include "analysis/results.hpp"
-#include "unit/analysis/synthetic_run.hpp"
+#include "support/synthetic_run.hpp"
+#include "support/temp_files.hpp"
 
 namespace bcnav::tools::analysis {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const char* what) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("bcnav_ana_" + std::string(what) + "_" + std::to_string(::getpid()) + "_" +
-                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
+// An empty folder of this test's own in the test process's folder (kept if a test fails).
+fs::path fresh_dir(const char* what) {
+  const fs::path d = test::temp_path(
+      std::string(what) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
 }
 
 TEST(Manifest, RoundTrip) {
-  const fs::path d = temp_dir("manifest");
+  const fs::path d = fresh_dir("manifest");
   Manifest m;
   m.protocol = "smoke";
   m.segment_s = 12.5;
@@ -58,20 +57,18 @@ TEST(Manifest, RoundTrip) {
   EXPECT_EQ(back.runs[0].status, "failed");
   EXPECT_EQ(back.runs[0].error, r.error);
   EXPECT_THROW(read_manifest((d / "missing.json").string()), std::runtime_error);
-  fs::remove_all(d);
 }
 
 class Experiment : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = temp_dir("experiment");
+    dir_ = fresh_dir("experiment");
     std::ofstream((dir_ / "room.yaml").string()) << test::room_yaml();
     m_.protocol = "smoke";
     m_.variants = {"b8"};
     m_.seeds = {1};
     m_.test_worlds = {"room.yaml"};
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   RunEntry& add_run(const std::string& id, const std::string& variant, const std::string& phase,
                     int cycle, const std::string& status) {

@@ -2,14 +2,13 @@
 // line up, and the errors for missing and corrupt files.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "analysis/track.hpp"
-#include "unit/analysis/synthetic_run.hpp"
+#include "support/synthetic_run.hpp"
+#include "support/temp_files.hpp"
 
 namespace bcnav::tools::analysis {
 namespace {
@@ -19,12 +18,10 @@ namespace fs = std::filesystem;
 class TrackLoader : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("bcnav_ana_track_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = test::temp_path(std::string("track_") +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   // 11 ticks at 20 Hz from t = 5 s (the clock does not start at 0): the robot drives east at

@@ -1,7 +1,21 @@
-# bcnav_mcap: round trips for each compression, and the reader on damaged recordings.
+# bcnav_mcap: round trips for each compression, the reader on damaged recordings, and the
+# writer's bytes against digests of a fixed recording (zlib to seal hand-made files; zstd and
+# lz4 for their versions, which the compressed digests hold for).
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BCNAV_MCAP_TEST_ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(BCNAV_MCAP_TEST_LZ4 REQUIRED IMPORTED_TARGET liblz4)
 bcnav_gtest(test_mcap LABEL unit
-  SOURCES mcap_roundtrip_test.cpp mcap_damage_test.cpp
-  LIBS bcnav_mcap)
+  SOURCES mcap_roundtrip_test.cpp mcap_damage_test.cpp mcap_golden_test.cpp
+  LIBS bcnav_mcap ZLIB::ZLIB PkgConfig::BCNAV_MCAP_TEST_ZSTD PkgConfig::BCNAV_MCAP_TEST_LZ4)
+
+# Chunk after chunk, the writer and the reader allocate no large block: buffers and contexts
+# are reused. Replaces the C allocator's entry points: its own binary, not under sanitizers.
+if(NOT BCNAV_SANITIZE)
+  bcnav_gtest(test_mcap_alloc LABEL alloc
+    SOURCES mcap_alloc_test.cpp
+    LIBS bcnav_mcap)
+endif()
 
 # The embedded omgidl schema text of the wire types.
 bcnav_gtest(test_mcap_schema_text LABEL unit

@@ -3,6 +3,7 @@
 // and files that are not recordings at all. Every readable message is still delivered, and
 // every problem is reported with its offset.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include "unit/mcap/mcap_test_util.hpp"
 
@@ -164,6 +165,29 @@ TEST_F(McapDamaged, TruncatedRecordHeader) {
   EXPECT_TRUE(has(r.damage[0].what, "truncated record: 5 bytes left")) << r.damage[0].what;
 }
 
+// The reader takes an uncompressed chunk's CRC for those bytes of the data section CRC rather
+// than computing it twice; without a chunk CRC it computes the data section CRC itself.
+TEST_F(McapDamaged, StoredChunkWithoutCrcIsStillCoveredByTheDataSectionCrc) {
+  const std::uint64_t crc_at = chunks_[1].offset + 9 + 24;       // after start, end, size
+  for (std::uint64_t i = 0; i < 4; ++i) bytes_[crc_at + i] = 0;  // 0: no CRC
+  const std::uint64_t data_end = test::offset_of(bytes_, 0x0F);
+  const uLong crc = ::crc32(0, bytes_.data(), static_cast<uInt>(data_end));
+  for (std::uint64_t i = 0; i < 4; ++i)
+    bytes_[data_end + 9 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  Result r = read_all(bytes_);
+  EXPECT_EQ(r.messages, 120u);
+  EXPECT_TRUE(r.damage.empty()) << dump(r.damage);
+
+  // The last byte of the chunk's data (a payload's or a publish time's): only the data
+  // section CRC can tell.
+  bytes_[chunks_[1].end - 1] ^= 0x5A;
+  r = read_all(bytes_);
+  EXPECT_EQ(r.messages, 120u);
+  ASSERT_EQ(r.damage.size(), 1u) << dump(r.damage);
+  EXPECT_EQ(r.damage[0].offset, data_end);
+  EXPECT_TRUE(has(r.damage[0].what, "data section CRC mismatch")) << r.damage[0].what;
+}
+
 TEST_F(McapDamaged, StoppingEarlyDeliversNoMore) {
   Reader r(bytes_);
   int n = 0;
@@ -266,6 +290,80 @@ TEST(McapDamagedByHand, UnknownCompressionSkipsOnlyThatChunk) {
   Reader reader(f.b);
   EXPECT_FALSE(reader.summarize().finished);  // a footer, but no summary
   EXPECT_EQ(reader.summarize().library, "test");
+}
+
+// An uncompressed chunk record with bytes after its data (allowed: readers skip them), with a
+// chunk CRC. The data section CRC is assembled from the bytes before the data, the chunk CRC
+// and the bytes after: a change anywhere in the record is still seen.
+TEST(McapDamagedByHand, DataSectionCrcCoversAStoredChunkRecordWhole) {
+  Bytes f;
+  f.magic();
+  Bytes h;
+  h.str("");
+  h.str("test");
+  f.record(0x01, h.b);
+  Bytes ch;
+  ch.u16(1);
+  ch.u16(0);
+  ch.str("t");
+  ch.str("raw");
+  ch.u32(0);
+  f.record(0x04, ch.b);
+  auto records = message(1, 0, 10);
+  const auto second = message(1, 1, 20);
+  records.insert(records.end(), second.begin(), second.end());
+  Bytes c;
+  c.u64(10);
+  c.u64(30);
+  c.u64(records.size());
+  c.u32(static_cast<std::uint32_t>(::crc32(0, records.data(), static_cast<uInt>(records.size()))));
+  c.str("");
+  c.u64(records.size());
+  c.b.insert(c.b.end(), records.begin(), records.end());
+  c.b.insert(c.b.end(), {7, 7, 7});
+  const std::uint64_t chunk_at = f.b.size();
+  f.record(0x06, c.b);
+  const std::uint64_t data_end = f.b.size();
+  Bytes d;
+  d.u32(static_cast<std::uint32_t>(::crc32(0, f.b.data(), static_cast<uInt>(f.b.size()))));
+  f.record(0x0F, d.b);
+  Bytes footer;
+  footer.u64(0);
+  footer.u64(0);
+  footer.u32(0);
+  f.record(0x02, footer.b);
+  f.magic();
+
+  Result r = read_all(f.b);
+  EXPECT_EQ(r.messages, 2u);
+  EXPECT_TRUE(r.damage.empty()) << dump(r.damage);
+
+  const std::uint64_t data_at = chunk_at + 9 + 8 + 8 + 8 + 4 + 4 + 8;
+  struct Flip {
+    const char* where;
+    std::uint64_t at;
+    std::uint64_t messages;
+    bool chunk_crc;
+  };
+  const Flip flips[] = {
+      {"the end time's top byte (the messages stay in range)", chunk_at + 9 + 8 + 7, 2, false},
+      {"a byte of the first message", data_at + 9 + 2, 0, true},
+      {"a byte after the data", data_at + records.size() + 1, 2, false},
+  };
+  for (const Flip& flip : flips) {
+    SCOPED_TRACE(flip.where);
+    auto b = f.b;
+    b[flip.at] ^= 0x01;
+    r = read_all(b);
+    EXPECT_EQ(r.messages, flip.messages);
+    ASSERT_EQ(r.damage.size(), flip.chunk_crc ? 2u : 1u) << dump(r.damage);
+    if (flip.chunk_crc) {
+      EXPECT_EQ(r.damage[0].offset, chunk_at);
+      EXPECT_TRUE(has(r.damage[0].what, "chunk CRC mismatch")) << r.damage[0].what;
+    }
+    EXPECT_EQ(r.damage.back().offset, data_end);
+    EXPECT_TRUE(has(r.damage.back().what, "data section CRC mismatch")) << r.damage.back().what;
+  }
 }
 
 TEST(McapNotARecording, MissingEmptyAndForeignFilesThrowNamingThePath) {

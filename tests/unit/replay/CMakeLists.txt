@@ -17,3 +17,7 @@ endif()
 bcnav_gtest(test_replay_order LABEL unit
   SOURCES test_log_time_order.cpp
   LIBS bcnav_replay_core)
+
+bcnav_gtest(test_replay_timeline LABEL unit
+  SOURCES test_replay_timeline.cpp
+  LIBS bcnav_replay_core)

@@ -8,5 +8,5 @@ endif()
 if(TARGET bcnav_report)
   bcnav_gtest(test_report_folder LABEL unit
     SOURCES test_report_folder.cpp
-    LIBS bcnav_report bcnav_analysis bcnav_mcap bcnav_msgs bcnav_cells)
+    LIBS bcnav_report bcnav_analysis bcnav_mcap bcnav_msgs bcnav_cells bcnav_test_files)
 endif()

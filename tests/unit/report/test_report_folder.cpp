@@ -6,126 +6,75 @@
 // present.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <map>
+#include <limits>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
+#include <vector>
 
 #include "analysis/manifest.hpp"
-#include "bcnav_msgs/ActivationsPubSubTypes.h"
-#include "bcnav_msgs/CameraFramePubSubTypes.h"
-#include "bcnav_msgs/DriveCommandPubSubTypes.h"
-#include "bcnav_msgs/Pose2DPubSubTypes.h"
-#include "bcnav_msgs/SimTickPubSubTypes.h"
 #include "cells/place.hpp"
-#include "mcap/mcap.hpp"
-#include "support/cdr.hpp"
 #include "report/report.hpp"
+#include "support/synthetic_run.hpp"
+#include "support/temp_files.hpp"
 
 namespace bcnav::tools::report {
 namespace {
 
 namespace fs = std::filesystem;
-using test::to_cdr;
 
 // A recording of a robot circling the room's centre: pose and drive every 50 ms, a camera
 // frame (a 32x32 gradient) and its activations every 100 ms.
 void write_run(const std::string& path, std::uint8_t cells, int count, double seconds) {
-  mcap::WriterOptions o;
-  o.compression = mcap::Compression::kNone;
-  mcap::Writer w(path, o);
-  std::map<std::string, std::uint16_t> channels;
-  std::uint64_t log_ns = 1'700'000'000'000'000'000ULL;
-  std::uint32_t seq = 0;
-  auto put = [&](const std::string& topic, const std::string& type, const std::vector<std::uint8_t>& b) {
-    auto it = channels.find(topic);
-    if (it == channels.end()) {
-      it = channels.emplace(topic, w.add_channel(w.add_schema(type, "omgidl", "// test"), topic, "cdr")).first;
-    }
-    log_ns += 1000;
-    w.write(it->second, seq++, log_ns, log_ns, b);
-  };
-  auto cam = std::make_unique<msg::CameraFrame>();
+  test::McapRun run(path);
+  std::vector<std::uint8_t> image(32 * 96);
   for (int k = 0; k * 0.05 <= seconds; ++k) {
     const double t = k * 0.05, a = t * 0.8;
     const double x = 2 + 1.2 * std::cos(a), y = 2 + 1.2 * std::sin(a), yaw = a + M_PI / 2;
-    const auto stamp = static_cast<std::int64_t>(k) * 50'000'000;
-    msg::SimTick tick;
-    tick.header().stamp_ns(stamp);
-    tick.tick(static_cast<std::uint64_t>(k));
-    tick.clock_mode(msg::CLOCK_MODE_LOCKSTEP);
-    put("bcnav/clock", "bcnav::msg::SimTick", to_cdr<msg::SimTickPubSubType>(tick));
-    msg::Pose2D p;
-    p.header().stamp_ns(stamp);
-    p.x_m(x);
-    p.y_m(y);
-    p.yaw_rad(yaw);
-    p.forward_mps(1.0);
-    put("bcnav/pose", "bcnav::msg::Pose2D", to_cdr<msg::Pose2DPubSubType>(p));
+    run.tick(t);
+    run.pose(t, x, y, yaw, 1.0);
     if (k % 2 == 0) {
-      cam->header().stamp_ns(stamp);
-      cam->width(32);
-      cam->height(32);
-      cam->step_bytes(96);
-      cam->encoding(msg::ENCODING_RGB8);
-      for (int i = 0; i < 32 * 96; ++i) cam->data()[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(i + k);
-      put("bcnav/camera", "bcnav::msg::CameraFrame", to_cdr<msg::CameraFramePubSubType>(*cam));
-      msg::Activations act;
-      act.header().stamp_ns(stamp);
+      for (std::size_t i = 0; i < image.size(); ++i)
+        image[i] = static_cast<std::uint8_t>(i + static_cast<std::size_t>(k));
+      run.camera(t, 32, 32, image);
       std::array<float, 24> g{};
       fw::cells::grid_cells(x, y, g);
+      std::vector<float> predicted(static_cast<std::size_t>(count));
+      std::vector<float> target(predicted.size());
       float loss = 0;
-      for (int c = 0; c < count; ++c) {
-        const float target = cells == msg::CELLS_G24 ? g[static_cast<std::size_t>(c)]
-                                                     : static_cast<float>(0.5 + 0.5 * std::cos(a + c));
-        act.target()[static_cast<std::size_t>(c)] = target;
-        act.predicted()[static_cast<std::size_t>(c)] = 0.8f * target + 0.1f;
-        loss += std::pow(0.2f * target - 0.1f, 2.0f) / static_cast<float>(count);
+      for (std::size_t c = 0; c < target.size(); ++c) {
+        target[c] = cells == msg::CELLS_G24
+                        ? g[c]
+                        : static_cast<float>(0.5 + 0.5 * std::cos(a + static_cast<double>(c)));
+        predicted[c] = 0.8f * target[c] + 0.1f;
+        loss += std::pow(0.2f * target[c] - 0.1f, 2.0f) / static_cast<float>(count);
       }
-      act.loss(loss);
-      act.cells(cells);
-      act.count(static_cast<std::uint8_t>(count));
-      put("bcnav/activations", "bcnav::msg::Activations", to_cdr<msg::ActivationsPubSubType>(act));
+      run.activations(t, cells, predicted, target, loss);
     }
-    msg::DriveCommand d;
-    d.header().stamp_ns(stamp);
-    d.linear_mps(1.0);
-    d.angular_rps(0.8);
-    put("bcnav/drive", "bcnav::msg::DriveCommand", to_cdr<msg::DriveCommandPubSubType>(d));
+    run.drive(t, 1.0, 0.8);
   }
-  w.close();
 }
 
+// Training losses every 100 ms, as the controller logs them.
 void write_event_log(const std::string& path, int samples) {
-  std::ofstream f(path);
-  f << "kind,stamp_ns,tick,v0,v1,v2,v3,text\n";
+  test::EventLogWriter log(path);
   for (int i = 0; i < samples; ++i) {
-    f << "train," << i * 100'000'000LL << "," << 2 * i << "," << 0.02 + 0.2 / (1 + i) << ","
-      << i + 1 << ",0.3,nan,\"\"\n";
+    log.row("train", 0.1 * i, 0.02 + 0.2 / (1 + i), i + 1, 0.3,
+            std::numeric_limits<double>::quiet_NaN());
   }
 }
 
 class ReportFolder : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("bcnav_report_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = test::temp_path(std::string("report_") +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    std::ofstream(dir_ / "room.yaml") << R"(bcnav_world: 1
-name: report_room
-role: test
-textures:
-  grey: {kind: solid, colors: [[128, 128, 128]]}
-floor: grey
-ceiling: grey
-walls:
-  - {polygon: [[0, 0], [4, 0], [4, 4], [0, 4]], texture: grey}
-spawns: [{x: 1, y: 1, yaw_deg: 0}]
-)";
+    std::ofstream(dir_ / "room.yaml") << test::room_yaml(/*partition=*/false, "report_room");
     m_.protocol = "smoke";
     m_.train_worlds = {"room.yaml"};
     m_.test_worlds = {"room.yaml"};
@@ -143,8 +92,6 @@ spawns: [{x: 1, y: 1, yaw_deg: 0}]
     m_.runs.push_back(failed);
     analysis::write_manifest(m_, (dir_ / "experiment.json").string());
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
   void add(const std::string& id, const std::string& variant, const std::string& phase, int cycle,
            std::uint8_t cells, int count) {
     analysis::RunEntry r;
@@ -216,7 +163,7 @@ TEST_F(ReportFolder, ExistingResultsAreTheSourceOfThePagesNumbers) {
   auto results = nlohmann::json::parse(slurp(dir_ / "results.json"));
   results["variants"][0]["mse"] = 0.4321;
   results["variants"][0]["contacts"] = 2;
-  results["variants"][0]["contacts_per_100m"] = nullptr;  // as written for +inf
+  results["variants"][0]["contacts_per_100m"] = "inf";  // as written for +inf
   const std::string edited = results.dump(2);
   std::ofstream(dir_ / "results.json", std::ios::trunc) << edited;
   const std::string md = slurp(dir_ / "results.md");

@@ -49,36 +49,38 @@ void vertical_text(cv::Mat3b& img, const std::string& s, cv::Point centre,
   rotated(src).copyTo(img(clipped), mask);
 }
 
-cv::Mat3b hstack(const std::vector<cv::Mat3b>& panels, int gap) {
-  int w = 0, h = 0;
+namespace {
+
+enum class Along { kX, kY };
+
+// Panels one after the other along x (side by side) or y (stacked), each at 0 on the other
+// axis: side by side aligns their tops, stacked their left edges.
+cv::Mat3b stack(const std::vector<cv::Mat3b>& panels, int gap, Along along) {
+  const bool x = along == Along::kX;
+  int length = 0, breadth = 0;
   for (const auto& p : panels) {
-    w += p.cols;
-    h = std::max(h, p.rows);
+    length += x ? p.cols : p.rows;
+    breadth = std::max(breadth, x ? p.rows : p.cols);
   }
-  if (!panels.empty()) w += gap * static_cast<int>(panels.size() - 1);
-  cv::Mat3b out = blank(w, h);
-  int x = 0;
+  if (!panels.empty()) length += gap * static_cast<int>(panels.size() - 1);
+  cv::Mat3b out = x ? blank(length, breadth) : blank(breadth, length);
+  int at = 0;
   for (const auto& p : panels) {
-    if (!p.empty()) p.copyTo(out(cv::Rect(x, 0, p.cols, p.rows)));
-    x += p.cols + gap;
+    if (!p.empty())
+      p.copyTo(out(x ? cv::Rect(at, 0, p.cols, p.rows) : cv::Rect(0, at, p.cols, p.rows)));
+    at += (x ? p.cols : p.rows) + gap;
   }
   return out;
 }
 
+}  // namespace
+
+cv::Mat3b hstack(const std::vector<cv::Mat3b>& panels, int gap) {
+  return stack(panels, gap, Along::kX);
+}
+
 cv::Mat3b vstack(const std::vector<cv::Mat3b>& panels, int gap) {
-  int w = 0, h = 0;
-  for (const auto& p : panels) {
-    h += p.rows;
-    w = std::max(w, p.cols);
-  }
-  if (!panels.empty()) h += gap * static_cast<int>(panels.size() - 1);
-  cv::Mat3b out = blank(w, h);
-  int y = 0;
-  for (const auto& p : panels) {
-    if (!p.empty()) p.copyTo(out(cv::Rect(0, y, p.cols, p.rows)));
-    y += p.rows + gap;
-  }
-  return out;
+  return stack(panels, gap, Along::kY);
 }
 
 cv::Mat3b with_title(const cv::Mat3b& body, const std::string& title,

@@ -1,4 +1,4 @@
-#include "experiment/process.hpp"
+#include "common/child.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
-namespace bcnav::tools::experiment {
+namespace bcnav::tools {
 
 Child::Child(std::string name, const std::string& program, const std::vector<std::string>& args,
              const std::string& cwd, const std::string& log)
@@ -41,12 +41,12 @@ Child::Child(std::string name, const std::string& program, const std::vector<std
   }
   if (pid_ == 0) {
     // Own process group: the terminal's SIGINT goes to the foreground group, which the child
-    // is then not in - the experiment stops its children itself. SIGTERM when the experiment
-    // dies, even by SIGKILL, so that no child outlives it (the recorder still closes its file).
+    // is then not in - the parent stops its children itself. SIGTERM when the parent
+    // dies, even by SIGKILL, so that no child outlives it (a recorder still closes its file).
     setpgid(0, 0);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);  // the experiment died before prctl took effect
-    // Default dispositions and an empty mask, whatever the experiment has.
+    if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
+    // Default dispositions and an empty mask, whatever the parent has.
     for (int sig : {SIGINT, SIGTERM, SIGPIPE}) ::signal(sig, SIG_DFL);
     sigset_t none;
     sigemptyset(&none);
@@ -108,7 +108,9 @@ bool Child::stop(std::chrono::milliseconds grace) {
   return false;
 }
 
-std::string Child::log_tail(int lines) const { return file_tail(log_, lines); }
+std::string Child::log_tail(int lines) const {
+  return file_tail(log_, lines);
+}
 
 std::string file_tail(const std::string& path, int lines) {
   std::ifstream in(path);
@@ -123,4 +125,4 @@ std::string file_tail(const std::string& path, int lines) {
   return out;
 }
 
-}  // namespace bcnav::tools::experiment
+}  // namespace bcnav::tools

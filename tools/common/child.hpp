@@ -1,7 +1,8 @@
-// One child process (bcnav-sim, bcnav-controller, bcnav-record): started with fork + exec in a
-// process group of its own, so a Ctrl-C on the terminal reaches the experiment only and the
-// experiment decides how each child stops; with SIGTERM as its parent-death signal, so not even
-// a SIGKILLed experiment leaves children behind; stdout and stderr go to a log file.
+// One child process (bcnav-sim, bcnav-controller, bcnav-record, ...), for bcnav-experiment and
+// for the tests: started with fork + exec in a process group of its own, so a Ctrl-C on the
+// terminal reaches the parent only and the parent decides how each child stops; with SIGTERM as
+// its parent-death signal, so not even a SIGKILLed parent leaves children behind; stdout and
+// stderr go to a log file.
 #pragma once
 
 #include <sys/types.h>
@@ -11,12 +12,13 @@
 #include <string>
 #include <vector>
 
-namespace bcnav::tools::experiment {
+namespace bcnav::tools {
 
 class Child {
  public:
   // `program`: a path; `cwd`: the child's working folder; `log`: stdout+stderr (truncated).
-  // Throws std::runtime_error when it cannot be started.
+  // Throws std::runtime_error when it cannot be started. Start it from a thread that outlives
+  // it: the parent-death signal follows the thread that forked, not the process.
   Child(std::string name, const std::string& program, const std::vector<std::string>& args,
         const std::string& cwd, const std::string& log);
   // A child still running is killed (SIGKILL) and reaped: never an orphan.
@@ -37,6 +39,7 @@ class Child {
   std::string describe_status() const;
   // Waits up to `timeout`; true when it has exited.
   bool wait_for(std::chrono::milliseconds timeout);
+  // Does nothing once it has been reaped (its pid may belong to another process by then).
   void signal(int sig) const;
   // SIGINT, then SIGKILL after `grace`; always reaps. True if it exited within the grace.
   bool stop(std::chrono::milliseconds grace);
@@ -51,7 +54,7 @@ class Child {
   std::optional<int> status_;
 };
 
-// The last `lines` lines of a text file ("" if it cannot be read).
+// The last `lines` lines of a text file, each indented with "    | " ("" if it cannot be read).
 std::string file_tail(const std::string& path, int lines);
 
-}  // namespace bcnav::tools::experiment
+}  // namespace bcnav::tools

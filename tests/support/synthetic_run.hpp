@@ -1,17 +1,21 @@
 // Writes synthetic runs as bcnav-record and the controller would: an MCAP file with the
 // generated types serialized by their PubSubTypes (encapsulation header included), and an
-// event log CSV. Tests build recordings with known answers instead of depending on files.
+// event log CSV. Tests build recordings with known answers instead of depending on files (the
+// analysis tests, and bcnav-report's over a synthetic experiment folder).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bcnav_msgs/ActivationsPubSubTypes.h"
+#include "bcnav_msgs/CameraFramePubSubTypes.h"
 #include "bcnav_msgs/ContactPubSubTypes.h"
 #include "bcnav_msgs/DriveCommandPubSubTypes.h"
 #include "bcnav_msgs/Pose2DPubSubTypes.h"
@@ -21,7 +25,9 @@
 
 namespace bcnav::test {
 
-inline std::int64_t ns(double s) { return static_cast<std::int64_t>(s * 1e9 + 0.5); }
+inline std::int64_t ns(double s) {
+  return static_cast<std::int64_t>(s * 1e9 + 0.5);
+}
 
 class McapRun {
  public:
@@ -73,6 +79,19 @@ class McapRun {
     m.count(static_cast<std::uint8_t>(predicted.size()));
     put("bcnav/activations", "bcnav::msg::Activations", to_cdr<msg::ActivationsPubSubType>(m));
   }
+  // An RGB8 frame, rows packed (3 * width bytes each).
+  void camera(double t, std::uint16_t width, std::uint16_t height,
+              const std::vector<std::uint8_t>& rgb) {
+    if (!frame_) frame_ = std::make_unique<msg::CameraFrame>();  // 192 KiB: not on the stack
+    frame_->header().stamp_ns(ns(t));
+    frame_->width(width);
+    frame_->height(height);
+    frame_->step_bytes(static_cast<std::uint16_t>(3 * width));
+    frame_->encoding(msg::ENCODING_RGB8);
+    if (rgb.size() > frame_->data().size()) throw std::invalid_argument("camera frame too large");
+    std::copy(rgb.begin(), rgb.end(), frame_->data().begin());
+    put("bcnav/camera", "bcnav::msg::CameraFrame", to_cdr<msg::CameraFramePubSubType>(*frame_));
+  }
 
  private:
   static mcap::WriterOptions options() {
@@ -81,7 +100,8 @@ class McapRun {
     o.chunk_bytes = 1024;  // several chunks, so a cut file keeps some
     return o;
   }
-  void put(const std::string& topic, const std::string& type, const std::vector<std::uint8_t>& cdr) {
+  void put(const std::string& topic, const std::string& type,
+           const std::vector<std::uint8_t>& cdr) {
     auto it = channels_.find(topic);
     if (it == channels_.end()) {
       const auto s = w_.add_schema(type, "omgidl", "// synthetic");
@@ -91,6 +111,7 @@ class McapRun {
     w_.write(it->second, seq_++, log_ns_, log_ns_, cdr);
   }
   mcap::Writer w_;
+  std::unique_ptr<msg::CameraFrame> frame_;
   std::map<std::string, std::uint16_t> channels_;
   std::uint64_t log_ns_ = 1'700'000'000'000'000'000ULL;
   std::uint32_t seq_ = 0;
@@ -115,12 +136,11 @@ class EventLogWriter {
   std::uint64_t tick_ = 0;
 };
 
-// A 4 m square room (robot radius 0.25 m), spawn at (1, 1); `partition` adds a wall at x = 2
-// from y = 0 to y = 4 that cuts the room in two.
-inline std::string room_yaml(bool partition = false) {
-  std::string y = R"(bcnav_world: 1
-name: ana_room
-role: test
+// A 4 m square room (robot radius 0.25 m), spawn at (1, 1), named `name`; `partition` adds a
+// wall at x = 2 from y = 0 to y = 4 that cuts the room in two.
+inline std::string room_yaml(bool partition = false, const std::string& name = "ana_room") {
+  std::string y = "bcnav_world: 1\nname: " + name + "\n";
+  y += R"(role: test
 textures:
   grey: {kind: solid, colors: [[128, 128, 128]]}
 floor: grey
