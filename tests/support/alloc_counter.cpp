@@ -18,9 +18,14 @@ std::atomic<std::size_t> g_allocations{0};
 // Initial-exec TLS: reading it never allocates (a dynamically loaded TLS block might).
 thread_local std::size_t t_allocations __attribute__((tls_model("initial-exec"))) = 0;
 
-void count_allocation() {
+std::atomic<std::size_t> g_large_allocations{0};
+
+void count_allocation(std::size_t bytes) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   ++t_allocations;
+  if (bytes >= bcnav::test::kLargeBlockBytes) {
+    g_large_allocations.fetch_add(1, std::memory_order_relaxed);
+  }
 }
 
 void* counted_alloc(std::size_t n) {
@@ -38,6 +43,9 @@ std::size_t heap_allocations() {
 }
 std::size_t thread_heap_allocations() {
   return t_allocations;
+}
+std::size_t large_heap_allocations() {
+  return g_large_allocations.load(std::memory_order_relaxed);
 }
 }  // namespace bcnav::test
 
@@ -70,23 +78,27 @@ void operator delete[](void* p, std::size_t) noexcept {
 // containers) is counted as well as operator new.
 extern "C" {
 void* malloc(std::size_t n) {
-  count_allocation();
+  count_allocation(n);
   return __libc_malloc(n);
 }
 void* calloc(std::size_t count, std::size_t n) {
-  count_allocation();
+  count_allocation(count * n);
   return __libc_calloc(count, n);
 }
 void* realloc(void* p, std::size_t n) {
-  count_allocation();
+  count_allocation(n);
   return __libc_realloc(p, n);
 }
+void* memalign(std::size_t alignment, std::size_t n) {
+  count_allocation(n);
+  return __libc_memalign(alignment, n);
+}
 void* aligned_alloc(std::size_t alignment, std::size_t n) {
-  count_allocation();
+  count_allocation(n);
   return __libc_memalign(alignment, n);
 }
 int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
-  count_allocation();
+  count_allocation(n);
   void* p = __libc_memalign(alignment, n);
   if (p == nullptr) return ENOMEM;
   *out = p;

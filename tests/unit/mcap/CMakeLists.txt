@@ -13,7 +13,7 @@ bcnav_gtest(test_mcap LABEL unit
 # are reused. Replaces the C allocator's entry points: its own binary, not under sanitizers.
 if(NOT BCNAV_SANITIZE)
   bcnav_gtest(test_mcap_alloc LABEL alloc
-    SOURCES mcap_alloc_test.cpp
+    SOURCES mcap_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
     LIBS bcnav_mcap)
 endif()
 

@@ -2,67 +2,19 @@
 // first chunks have sized them, further chunks of the same size allocate no large block.
 // (Blocks that large are what glibc gives back to the kernel and faults in again, chunk after
 // chunk: the cost this guards against.) The test replaces the C allocator's entry points to
-// count blocks of 64 KiB or more, so it is its own binary, not built under sanitizers.
+// count blocks of 64 KiB or more (tests/support/alloc_counter), so it is its own binary, not
+// built under sanitizers.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cerrno>
-#include <cstdlib>
 #include <random>
 
+#include "support/alloc_counter.hpp"
 #include "unit/mcap/mcap_test_util.hpp"
-
-// glibc's own allocator entry points, under the names it exports for exactly this use.
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-}
-
-namespace {
-
-constexpr std::size_t kLarge = 64 * 1024;
-std::atomic<std::size_t> g_large{0};
-
-void note(std::size_t n) {
-  if (n >= kLarge) g_large.fetch_add(1, std::memory_order_relaxed);
-}
-
-}  // namespace
-
-extern "C" void* malloc(std::size_t n) {
-  note(n);
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t n, std::size_t size) {
-  note(n * size);
-  return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  note(n);
-  return __libc_realloc(p, n);
-}
-extern "C" void* memalign(std::size_t alignment, std::size_t n) {
-  note(n);
-  return __libc_memalign(alignment, n);
-}
-extern "C" void* aligned_alloc(std::size_t alignment, std::size_t n) {
-  note(n);
-  return __libc_memalign(alignment, n);
-}
-extern "C" int posix_memalign(void** p, std::size_t alignment, std::size_t n) {
-  note(n);
-  *p = __libc_memalign(alignment, n);
-  return *p != nullptr ? 0 : ENOMEM;
-}
 
 namespace bcnav::mcap {
 namespace {
 
-std::size_t large_allocations() {
-  return g_large.load(std::memory_order_relaxed);
-}
+using bcnav::test::large_heap_allocations;
 
 // 20,000-byte messages, half seeded noise: every 1 MiB chunk holds 53 of them and has the same
 // size, compressed or not.
@@ -88,9 +40,9 @@ TEST_P(McapAlloc, WriterChunksAfterTheFirstAllocateNoLargeBlock) {
     for (int i = 0; i < n; ++i, ++seq) w.write(ch, seq, 1'000'000ull * seq, 0, data);
   };
   write(2 * 53);  // two chunks: buffers and contexts sized
-  const std::size_t before = large_allocations();
+  const std::size_t before = large_heap_allocations();
   write(10 * 53);
-  EXPECT_EQ(large_allocations() - before, 0u) << "in 10 chunks";
+  EXPECT_EQ(large_heap_allocations() - before, 0u) << "in 10 chunks";
   w.close();
   std::filesystem::remove(path);
 }
@@ -123,17 +75,17 @@ TEST_P(McapAlloc, ReaderChunksAfterTheFirstAllocateNoLargeBlock) {
   auto read = [&] {
     std::uint64_t n = 0;
     r.read([&](const MessageView&) {
-      if (++n == 2 * 53) at_chunk_3 = large_allocations();
+      if (++n == 2 * 53) at_chunk_3 = large_heap_allocations();
       return true;
     });
     EXPECT_EQ(n, 20u * 53u);
     EXPECT_TRUE(r.damage().empty());
   };
   read();
-  EXPECT_LE(large_allocations() - at_chunk_3, larger) << "in chunks 3 to 20";
-  const std::size_t before = large_allocations();
+  EXPECT_LE(large_heap_allocations() - at_chunk_3, larger) << "in chunks 3 to 20";
+  const std::size_t before = large_heap_allocations();
   read();
-  EXPECT_EQ(large_allocations() - before, 0u) << "reading the file again";
+  EXPECT_EQ(large_heap_allocations() - before, 0u) << "reading the file again";
   std::filesystem::remove(path);
 }
 
