@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "analysis/json_file.hpp"
+
 namespace bcnav::tools::analysis {
 
 using nlohmann::json;
@@ -34,13 +36,7 @@ void write_manifest(const Manifest& m, const std::string& path) {
 }
 
 Manifest read_manifest(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the experiment manifest");
-  try {
-    return json::parse(in).get<Manifest>();
-  } catch (const json::exception& e) {
-    throw std::runtime_error(path + ": not a valid experiment manifest: " + e.what());
-  }
+  return read_json_file<Manifest>(path, "experiment manifest");
 }
 
 }  // namespace bcnav::tools::analysis

@@ -20,6 +20,7 @@
 #include <tuple>
 #include <type_traits>
 
+#include "analysis/json_file.hpp"
 #include "world/world_loader.hpp"
 
 namespace bcnav::tools::analysis {
@@ -681,13 +682,7 @@ void write_results(const Results& r, const std::string& experiment_dir) {
 }
 
 Results read_results(const std::string& results_json) {
-  std::ifstream in(results_json);
-  if (!in) throw std::runtime_error(results_json + ": cannot open the results");
-  try {
-    return json::parse(in).get<Results>();
-  } catch (const std::exception& e) {
-    throw std::runtime_error(results_json + ": not valid results: " + e.what());
-  }
+  return read_json_file<Results>(results_json, "results file");
 }
 
 std::string format_results_table(const Results& r) {

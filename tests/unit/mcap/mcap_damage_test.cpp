@@ -246,7 +246,8 @@ std::vector<std::uint8_t> chunk(const std::string& compression, std::uint64_t t,
   return c.b;
 }
 
-TEST(McapDamagedByHand, UnknownCompressionSkipsOnlyThatChunk) {
+// The magic, a Header (library "test") and channel 1 ("t", no schema, encoding "raw").
+Bytes file_start() {
   Bytes f;
   f.magic();
   Bytes h;
@@ -260,6 +261,11 @@ TEST(McapDamagedByHand, UnknownCompressionSkipsOnlyThatChunk) {
   ch.str("raw");
   ch.u32(0);
   f.record(0x04, ch.b);
+  return f;
+}
+
+TEST(McapDamagedByHand, UnknownCompressionSkipsOnlyThatChunk) {
+  Bytes f = file_start();
   const std::uint64_t bad_at = f.b.size();
   f.record(0x06, chunk("brotli", 10, message(1, 0, 10)));
   f.record(0x06, chunk("", 20, message(1, 1, 20)));
@@ -296,19 +302,7 @@ TEST(McapDamagedByHand, UnknownCompressionSkipsOnlyThatChunk) {
 // chunk CRC. The data section CRC is assembled from the bytes before the data, the chunk CRC
 // and the bytes after: a change anywhere in the record is still seen.
 TEST(McapDamagedByHand, DataSectionCrcCoversAStoredChunkRecordWhole) {
-  Bytes f;
-  f.magic();
-  Bytes h;
-  h.str("");
-  h.str("test");
-  f.record(0x01, h.b);
-  Bytes ch;
-  ch.u16(1);
-  ch.u16(0);
-  ch.str("t");
-  ch.str("raw");
-  ch.u32(0);
-  f.record(0x04, ch.b);
+  Bytes f = file_start();
   auto records = message(1, 0, 10);
   const auto second = message(1, 1, 20);
   records.insert(records.end(), second.begin(), second.end());
