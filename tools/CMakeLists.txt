@@ -9,6 +9,7 @@ add_subdirectory(common)      # bcnav_process: child processes and DDS domains (
 add_subdirectory(analysis)    # bcnav_analysis: manifest, tracks, metrics, results
 add_subdirectory(experiment)  # bcnav-experiment: the paper's protocol over processes
 add_subdirectory(report)      # bcnav-report: figures and the HTML page
+add_subdirectory(train)       # bcnav-train: offline training and scoring of the CNN on recordings
 if(BCNAV_BENCHMARKS)
   add_subdirectory(bench)
 endif()

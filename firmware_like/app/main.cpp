@@ -28,35 +28,69 @@ using namespace bcnav::fw;
 std::optional<std::string> load_weights(nn::Model& model, const std::string& path,
                                         const app::Options& o) {
   nn::Arch in_file;
-  if (!nn::read_weights_arch(path, in_file) && !(in_file == model.arch())) {
+  if (o.net != nn::Shape::kConv && !nn::read_weights_arch(path, in_file) &&
+      nn::describe(in_file) != model.describe()) {
     return "weights file " + path + " holds " + nn::describe(in_file) + ", but --net " +
            nn::to_string(o.net) + " --cells " + cells::to_string(o.controller.labels.kind) +
-           " needs " + nn::describe(model.arch());
+           " needs " + model.describe();
   }
-  if (auto err = model.load(path)) return err->message;
+  if (auto err = model.load(path)) {
+    return err->message + " (--net " + std::string(nn::to_string(o.net)) + " --cells " +
+           cells::to_string(o.controller.labels.kind) + " is " + model.describe() + ")";
+  }
   return std::nullopt;
+}
+
+nn::ModelOptions model_options(const app::Options& o) {
+  nn::ModelOptions mo = o.model;
+  mo.network.seed = o.net_seed;
+  mo.network.threads = o.nn_threads;
+  mo.network.train = o.train;
+  return mo;
+}
+
+std::unique_ptr<control::ReplayTrainer> make_replay(const app::Options& o, const nn::Model& net) {
+  if (!o.replay) return nullptr;
+  auto replay = std::make_unique<control::ReplayTrainer>(
+      o.replay_options, net.input_size(), net.outputs(),
+      cells::is_boundary(o.controller.labels.kind));
+  const std::string& file = o.replay_options.file;
+  if (!file.empty() && std::ifstream(file).good()) {
+    if (auto err = replay->load(file)) throw std::invalid_argument(*err);
+  }
+  std::printf("[bcnav-controller] %s\n", replay->describe().c_str());
+  return replay;
 }
 
 std::unique_ptr<control::Learner> make_learner(const app::Options& o, bool threaded) {
   const int outputs = cells::cell_count(o.controller.labels.kind);
-  nn::NetworkOptions no;
-  no.seed = o.net_seed;
-  no.threads = o.nn_threads;
-  no.train = o.train;
-  auto master = nn::make_model(o.net, outputs, no);
+  const nn::ModelOptions mo = model_options(o);
+  auto master = nn::make_model(o.net, outputs, mo);
+  std::printf("[bcnav-controller] network %s\n", master->describe().c_str());
+  if (o.net == nn::Shape::kConv) {
+    std::printf("[bcnav-controller] optimizer %s, loss %s\n",
+                nn::describe(mo.conv.optimizer).c_str(), nn::to_string(mo.conv.loss));
+  }
   if (!o.weights.empty()) {
     if (auto err = load_weights(*master, o.weights, o)) throw std::invalid_argument(*err);
-    std::printf("[bcnav-controller] loaded %s (%s)\n", o.weights.c_str(),
-                nn::describe(master->arch()).c_str());
+    std::printf("[bcnav-controller] loaded %s (%s, %llu updates)\n", o.weights.c_str(),
+                master->describe().c_str(),
+                static_cast<unsigned long long>(master->train_steps()));
   }
+  auto replay = make_replay(o, *master);
   const bool int8 = o.controller.inference == control::Inference::kInt8;
-  if (!threaded) return std::make_unique<control::InlineLearner>(std::move(master), int8);
+  if (!threaded) {
+    return std::make_unique<control::InlineLearner>(std::move(master), int8, std::move(replay));
+  }
   std::array<std::unique_ptr<nn::Model>, 3> spares;
-  for (auto& s : spares) s = nn::make_model(o.net, outputs, no);
-  return std::make_unique<control::ThreadedLearner>(std::move(master), std::move(spares), int8, [] {
-    const control::RealtimeResult r = control::lower_thread_priority();
-    if (!r.ok()) std::fprintf(stderr, "[bcnav-controller] learner thread: %s\n", r.message.data());
-  });
+  for (auto& s : spares) s = nn::make_model(o.net, outputs, mo);
+  return std::make_unique<control::ThreadedLearner>(
+      std::move(master), std::move(spares), int8,
+      [] {
+        const control::RealtimeResult r = control::lower_thread_priority();
+        if (!r.ok()) std::fprintf(stderr, "[bcnav-controller] learner thread: %s\n", r.message.data());
+      },
+      std::move(replay));
 }
 
 void write_stats(const std::string& path, const app::Options& o, const control::Controller& c,
@@ -80,6 +114,9 @@ void write_stats(const std::string& path, const app::Options& o, const control::
       << "  \"trained\": " << ls.samples << ",\n"
       << "  \"dropped_samples\": " << ls.dropped << ",\n"
       << "  \"weight_swaps\": " << ls.weight_swaps << ",\n"
+      << "  \"updates\": " << ls.updates << ",\n"
+      << "  \"weights_staleness_mean_ms\": " << ls.staleness_mean_ms << ",\n"
+      << "  \"weights_staleness_max_ms\": " << ls.staleness_max_ms << ",\n"
       << "  \"mean_frame_loss\": " << (s.loss_count ? s.loss_sum / double(s.loss_count) : 0.0)
       << ",\n"
       << "  \"train_loss_first20\": " << s.train_loss_first << ",\n"
@@ -139,8 +176,8 @@ int run(const app::Options& o) {
     sc.seed = o.sim_seed;
     // The in-process camera renders what the network takes (128 x 128 for --net small); over
     // DDS the simulation's --camera-width/--camera-height must match, or the failsafe says so.
-    sc.camera.width = learner->master().arch().in_w;
-    sc.camera.height = learner->master().arch().in_h;
+    sc.camera.width = learner->master().input_width();
+    sc.camera.height = learner->master().input_height();
     loopback = std::make_unique<hal::loopback::LoopbackBoard>(sc, patience);
     board.emplace(loopback->board());
   }
@@ -213,9 +250,7 @@ int run(const app::Options& o) {
   }
   std::unique_ptr<nn::Model> untrained;
   if (o.score_untrained) {
-    nn::NetworkOptions no;
-    no.seed = o.net_seed;
-    untrained = nn::make_model(o.net, cells::cell_count(o.controller.labels.kind), no);
+    untrained = nn::make_model(o.net, cells::cell_count(o.controller.labels.kind), model_options(o));
   }
   control::Controller controller(wired, *learner, log, o.controller, untrained.get());
   std::atomic<bool> stop{false};
@@ -302,6 +337,23 @@ int run(const app::Options& o) {
     } else if (r.report.diverged()) {
       code = 3;  // scripts tell "replayed, differs" from "could not replay" (2)
     }
+  }
+  if (control::ReplayTrainer* trainer = learner->replay(); trainer && !o.replay_options.file.empty()) {
+    if (auto err = trainer->save(o.replay_options.file)) {
+      std::fprintf(stderr, "[bcnav-controller] cannot save the replay buffer: %s\n", err->c_str());
+      code = 1;
+    } else {
+      std::printf("replay buffer (%d frames of %llu seen) saved to %s\n", trainer->buffer().size(),
+                  static_cast<unsigned long long>(trainer->buffer().seen()),
+                  o.replay_options.file.c_str());
+    }
+  }
+  if (ls.updates > 0 && threaded_learner) {
+    std::printf("learner: %llu updates in %.1f s (%.1f per second), published weights %.0f ms "
+                "old on average (at most %.0f ms)\n",
+                static_cast<unsigned long long>(ls.updates), wall_s,
+                wall_s > 0 ? static_cast<double>(ls.updates) / wall_s : 0.0,
+                ls.staleness_mean_ms, ls.staleness_max_ms);
   }
   if (!o.save_weights.empty()) {
     if (auto err = learner->master().save(o.save_weights)) {

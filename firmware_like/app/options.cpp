@@ -40,8 +40,60 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
   app.add_option("--infer", infer, "inference: float | int8 (requantized after every update)")
       ->check(CLI::IsMember({"float", "int8"}))
       ->capture_default_str();
-  app.add_option("--net", net, "network shape: paper | authors | small (128x128 input)")
-      ->check(CLI::IsMember({"paper", "authors", "small"}))
+  app.add_option("--net", net,
+                 "network shape: paper | authors | small (128x128 input) | conv (5 conv + batch "
+                 "norm layers, minibatch training; --net-input pixels)")
+      ->check(CLI::IsMember({"paper", "authors", "small", "conv"}))
+      ->capture_default_str();
+  app.add_option("--net-input", o.model.conv_input, "conv: input width = height, pixels")
+      ->check(CLI::Range(16, 256))
+      ->capture_default_str();
+  std::string optimizer = "adamw", schedule = "constant", loss = "mse", rule = "reservoir",
+              augment = "none";
+  int replay_n = 0;
+  app.add_option("--optimizer", optimizer, "conv: sgd (Nesterov) | adam | adamw")
+      ->check(CLI::IsMember({"sgd", "adam", "adamw"}))
+      ->capture_default_str();
+  app.add_option("--weight-decay", o.model.conv.optimizer.weight_decay,
+                 "conv: weight decay (AdamW: decoupled)")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
+  app.add_option("--lr-schedule", schedule, "conv: constant | cosine | step (over --lr-steps)")
+      ->check(CLI::IsMember({"constant", "cosine", "step"}))
+      ->capture_default_str();
+  app.add_option("--lr-steps", o.model.conv.optimizer.total_steps,
+                 "conv: updates over which the schedule falls (counted from the first run)")
+      ->capture_default_str();
+  app.add_option("--warmup", o.model.conv.optimizer.warmup_steps,
+                 "conv: updates of linear learning-rate warm-up")
+      ->capture_default_str();
+  app.add_option("--ema", o.model.conv.optimizer.ema,
+                 "conv: decay of the weight average inference uses; 0 = the trained weights")
+      ->check(CLI::Range(0.0, 0.99999))
+      ->capture_default_str();
+  app.add_option("--loss", loss, "conv: mse | bce (on the sigmoid outputs)")
+      ->check(CLI::IsMember({"mse", "bce"}))
+      ->capture_default_str();
+  app.add_option("--batch", o.replay_options.batch, "replay: minibatch size B")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--replay", replay_n,
+                 "replay buffer of N frames (0 = off: train on each sample once, the paper)")
+      ->check(CLI::Range(0, 200000))
+      ->capture_default_str();
+  app.add_option("--replay-rule", rule, "replay: ring (the newest N) | reservoir (a uniform "
+                 "sample of all frames seen, so older worlds stay)")
+      ->check(CLI::IsMember({"ring", "reservoir"}))
+      ->capture_default_str();
+  app.add_option("--updates", o.replay_options.updates,
+                 "replay, lockstep: minibatch updates per new training frame (K)")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  app.add_option("--replay-file", o.replay_options.file,
+                 "replay: load the buffer from here at start (if the file exists), save it at exit");
+  app.add_option("--augment", augment,
+                 "replay: none | default | key=value list (flip, brightness, contrast, gamma, "
+                 "saturation, hue, channel_shuffle, grayscale, noise)")
       ->capture_default_str();
   app.add_option("--sampling", sampling,
                  "a boundary cell's distance: ray (the ray in its direction, the paper) | "
@@ -149,6 +201,34 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
   if (o.net == nn::Shape::kSmall) {
     c.monitor.image_width = 128;
     c.monitor.image_height = 128;
+  }
+  auto fail = [&](const char* option, const std::string& why) {
+    exit_code = app.exit(CLI::ValidationError(option, why));
+    return false;
+  };
+  nn::OptimizerConfig& opt = o.model.conv.optimizer;
+  opt.kind = *nn::parse_optimizer(optimizer);
+  opt.learning_rate = o.train.learning_rate;
+  opt.momentum = o.train.momentum;
+  opt.schedule = *nn::parse_lr_schedule(schedule);
+  o.model.conv.loss = *nn::parse_loss(loss);
+  o.model.conv.batch = o.replay_options.batch;
+  if (o.net == nn::Shape::kConv) {
+    c.monitor.image_width = static_cast<std::uint16_t>(o.model.conv_input);
+    c.monitor.image_height = static_cast<std::uint16_t>(o.model.conv_input);
+    if (const std::string e = nn::check(opt); !e.empty()) return fail("--lr-schedule", e);
+  } else if (optimizer != "adamw" || schedule != "constant" || loss != "mse" ||
+             o.model.conv.optimizer.ema > 0.0f || o.model.conv.optimizer.weight_decay > 0.0f) {
+    return fail("--net", "--optimizer, --lr-schedule, --loss, --ema and --weight-decay are for "
+                         "--net conv (the paper's networks train with SGD-Nesterov)");
+  }
+  o.replay = replay_n > 0;
+  o.replay_options.buffer.capacity = replay_n > 0 ? replay_n : 1;
+  o.replay_options.buffer.rule = *learn::parse_replay_rule(rule);
+  o.replay_options.buffer.seed = o.net_seed;
+  if (auto e = learn::parse_augment(augment, o.replay_options.augment)) return fail("--augment", *e);
+  if (!o.replay && (o.replay_options.augment.any() || !o.replay_options.file.empty())) {
+    return fail("--augment", "--augment and --replay-file need --replay N");
   }
   return true;
 }

@@ -25,6 +25,12 @@ struct Options {
   std::string save_weights;  // save at exit
   std::uint64_t net_seed = 1;
   nn::TrainOptions train{};  // SGD: the authors' lr 0.001, Nesterov momentum 0.9, 2 passes
+  // --net conv: its input size, batch, optimizer and loss (the paper's nets train with SGD).
+  nn::ModelOptions model{};
+  // Replay: each training sample goes into a buffer and training is minibatches drawn from it
+  // (replay.buffer.capacity 0 = off: the paper's one sample at a time).
+  bool replay = false;
+  control::ReplayOptions replay_options{};
 
   bool rt = false;
   int rt_priority = 50;

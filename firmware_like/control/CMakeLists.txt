@@ -15,6 +15,6 @@ bcnav_project_target(bcnav_control)
 # The controller itself: the tick pipeline over a hal::Board, the learner and the event log.
 # A library of its own above bcnav_control, since it pulls in the cells, the policies and the
 # network.
-add_library(bcnav_controller STATIC controller.cpp learner.cpp event_log.cpp)
-target_link_libraries(bcnav_controller PUBLIC bcnav_control bcnav_cells bcnav_nav bcnav_nn)
+add_library(bcnav_controller STATIC controller.cpp learner.cpp replay_trainer.cpp event_log.cpp)
+target_link_libraries(bcnav_controller PUBLIC bcnav_control bcnav_cells bcnav_nav bcnav_nn bcnav_learn)
 bcnav_project_target(bcnav_controller)

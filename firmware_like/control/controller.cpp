@@ -226,7 +226,7 @@ void Controller::labels() {
 void Controller::forward() {
   if (!image_usable_) return;
   nn::Model& net = learner_.inference();
-  const auto pixels = std::span<const std::uint8_t>(image_->data.data(), net.arch().input_size());
+  const auto pixels = std::span<const std::uint8_t>(image_->data.data(), net.input_size());
   const auto out = std::span(predicted_.data(), static_cast<std::size_t>(cells_));
   if (config_.inference == Inference::kInt8 && !int8_ready_ &&
       (learner_.stats().samples > 0 || float_calibration_frames_ > 0)) {
@@ -344,7 +344,7 @@ void Controller::learn() {
     if (!trained_once_ || now_ns_ - last_train_ns_ >= train_period) {
       trained_once_ = true;
       last_train_ns_ = now_ns_;
-      const std::size_t in = learner_.inference().arch().input_size();
+      const std::size_t in = learner_.inference().input_size();
       const auto target = std::span<const float>(target_.data(), static_cast<std::size_t>(cells_));
       learner_.submit(std::span<const std::uint8_t>(image_->data.data(), in), target, now_ns_);
       ++summary_.training_samples;

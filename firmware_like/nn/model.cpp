@@ -6,12 +6,74 @@ namespace bcnav::fw::nn {
 
 namespace {
 
+void check_batch(std::size_t bytes, std::size_t targets, int n, std::size_t input, int out,
+                 int capacity) {
+  if (n < 1 || n > capacity || bytes != input * static_cast<std::size_t>(n) ||
+      targets != static_cast<std::size_t>(out) * static_cast<std::size_t>(n)) {
+    throw std::invalid_argument("nn::Model::train_batch: " + std::to_string(n) + " samples with " +
+                                std::to_string(bytes) + " image bytes and " +
+                                std::to_string(targets) + " targets (the network takes " +
+                                std::to_string(input) + " bytes and " + std::to_string(out) +
+                                " targets per sample, up to " + std::to_string(capacity) + ")");
+  }
+}
+
+class ConvModel final : public Model {
+ public:
+  ConvModel(const ConvNetArch& arch, const ConvNetOptions& options) : net_(arch, options) {}
+
+  std::string describe() const override { return nn::describe(net_.arch()); }
+  int input_width() const override { return net_.arch().in; }
+  int input_height() const override { return net_.arch().in; }
+  int outputs() const override { return net_.arch().out; }
+  bool same_shape(const Model& other) const override {
+    const auto* c = dynamic_cast<const ConvModel*>(&other);
+    return c != nullptr && c->net_.arch() == net_.arch();
+  }
+  void forward(std::span<const std::uint8_t> rgb, std::span<float> out) override {
+    net_.forward(rgb, out);
+  }
+  void forward_int8(std::span<const std::uint8_t> rgb, std::span<float> out) override {
+    net_.forward_int8(rgb, out);
+  }
+  // One sample: a batch of one (the sample's loss before the update).
+  float train(std::span<const std::uint8_t> rgb, std::span<const float> target) override {
+    return net_.train_batch(rgb, target, 1);
+  }
+  int batch_capacity() const override { return net_.options().batch; }
+  float train_batch(std::span<const std::uint8_t> rgb, std::span<const float> target,
+                    int n) override {
+    return net_.train_batch(rgb, target, n);
+  }
+  void refresh_int8() override { net_.refresh_int8(); }
+  bool copy_weights_from(const Model& other) override {
+    const auto* c = dynamic_cast<const ConvModel*>(&other);
+    return c != nullptr && net_.copy_weights_from(c->net_);
+  }
+  std::optional<WeightsError> save(const std::string& path) const override {
+    return net_.save(path);
+  }
+  std::optional<WeightsError> load(const std::string& path) override { return net_.load(path); }
+  std::uint64_t train_steps() const override { return net_.train_steps(); }
+  Isa isa() const override { return net_.isa(); }
+  int threads() const override { return 1; }
+
+ private:
+  ConvNet net_;
+};
+
 template <Arch A>
 class ModelOf final : public Model {
  public:
   explicit ModelOf(const NetworkOptions& options) : net_(options) {}
 
-  const Arch& arch() const override { return kArch; }
+  std::string describe() const override { return nn::describe(kArch); }
+  int input_width() const override { return A.in_w; }
+  int input_height() const override { return A.in_h; }
+  int outputs() const override { return A.out; }
+  bool same_shape(const Model& other) const override {
+    return dynamic_cast<const ModelOf*>(&other) != nullptr;
+  }
   void forward(std::span<const std::uint8_t> rgb, std::span<float> out) override {
     net_.forward(rgb, out);
   }
@@ -20,6 +82,17 @@ class ModelOf final : public Model {
   }
   float train(std::span<const std::uint8_t> rgb, std::span<const float> target) override {
     return net_.train(rgb, target);
+  }
+  int batch_capacity() const override { return 256; }
+  float train_batch(std::span<const std::uint8_t> rgb, std::span<const float> target,
+                    int n) override {
+    check_batch(rgb.size(), target.size(), n, input_size(), A.out, 256);
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      sum += net_.train_step(rgb.subspan(std::size_t(i) * input_size(), input_size()),
+                             target.subspan(std::size_t(i) * A.out, A.out));
+    }
+    return static_cast<float>(sum / n);
   }
   void refresh_int8() override { net_.refresh_int8(); }
   bool copy_weights_from(const Model& other) override {
@@ -66,6 +139,8 @@ const char* to_string(Shape shape) {
       return "authors";
     case Shape::kSmall:
       return "small";
+    case Shape::kConv:
+      return "conv";
   }
   return "?";
 }
@@ -74,11 +149,23 @@ std::optional<Shape> parse_shape(std::string_view text) {
   if (text == "paper") return Shape::kPaper;
   if (text == "authors") return Shape::kAuthors;
   if (text == "small") return Shape::kSmall;
+  if (text == "conv") return Shape::kConv;
   return std::nullopt;
 }
 
-std::unique_ptr<Model> make_model(Shape shape, int outputs, const NetworkOptions& options) {
+std::unique_ptr<Model> make_model(Shape shape, int outputs, const ModelOptions& all) {
+  const NetworkOptions& options = all.network;
   switch (shape) {
+    case Shape::kConv: {
+      if (outputs != 8 && outputs != 12 && outputs != 24) {
+        throw std::invalid_argument("no built-in network has " + std::to_string(outputs) +
+                                    " outputs (8, 12 or 24)");
+      }
+      ConvNetOptions co = all.conv;
+      co.seed = options.seed;
+      co.isa = options.isa;
+      return std::make_unique<ConvModel>(conv_arch(outputs, all.conv_input), co);
+    }
     case Shape::kPaper:
       return by_outputs<paper_arch(8), paper_arch(12), paper_arch(24)>(outputs, options);
     case Shape::kAuthors:

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -36,36 +38,119 @@ inline float sigmoid(float z) {
 
 }  // namespace network_detail
 
+// The float buffers of a Network by name: pointers into its arena, where FloatLayout puts them.
+struct FloatBuffers {
+  float* params = nullptr;    // the master weights, ParamLayout order
+  float* momentum = nullptr;  // the same layout
+  float* x = nullptr;         // the image, in [0, 1]
+  float* c1 = nullptr;        // conv1 + ReLU (kept for the backward pass) and its gradient
+  float* d_c1 = nullptr;
+  float* p1 = nullptr;  // pool1 and its gradient
+  float* d_p1 = nullptr;
+  float* c2 = nullptr;  // conv2 + ReLU and its gradient
+  float* d_c2 = nullptr;
+  float* p2 = nullptr;  // pool2 = dense1's input, and its gradient
+  float* d_p2 = nullptr;
+  float* h = nullptr;     // dense1 (+ ReLU)
+  float* hd = nullptr;    // h after dropout
+  float* mask = nullptr;  // dropout mask (0 or 1 / (1 - p))
+  float* d_h = nullptr;
+  float* d_hd = nullptr;
+  float* logits = nullptr;
+  float* out = nullptr;  // sigmoid(logits)
+  float* d_logit = nullptr;
+  float* conv1_partials = nullptr;  // conv weight gradients: kGradChunks partial sums ...
+  float* conv2_partials = nullptr;
+  float* conv1_grad = nullptr;  // ... and their sum (weights, then biases)
+  float* conv2_grad = nullptr;
+  float* absmax_partials = nullptr;  // dense1's per-row abs-max of the new weights, per task ...
+  float* absmax = nullptr;           // ... and merged (read by the int8 refresh)
+};
+
+// The one list of a Network's float buffers: each FloatBuffers member with its size in floats,
+// in arena order, each on a 64-byte boundary. arena_bytes() and the constructor both read it,
+// so a new buffer is a FloatBuffers member and its line in of() (which fails to compile if a
+// member is missing or listed twice).
+struct FloatLayout {
+  struct Buffer {
+    float* FloatBuffers::*member = nullptr;
+    std::size_t floats = 0;
+    std::size_t offset = 0;  // bytes from the start of the block
+  };
+  static constexpr int kBuffers = sizeof(FloatBuffers) / sizeof(float*);
+
+  Buffer buffers[kBuffers]{};
+  std::size_t bytes = 0;  // the whole block
+
+  static constexpr FloatLayout of(const Arch& a) {
+    FloatLayout l{};
+    int listed = 0;
+    auto add = [&](float* FloatBuffers::*member, std::size_t floats) {
+      for (int i = 0; i < listed; ++i) {
+        if (l.buffers[i].member == member) throw std::logic_error("FloatLayout: listed twice");
+      }
+      if (listed == kBuffers) throw std::logic_error("FloatLayout: not a FloatBuffers member");
+      l.buffers[listed++] = Buffer{member, floats, l.bytes};
+      l.bytes += Arena::bytes_for<float>(floats);
+    };
+    const ParamLayout p = ParamLayout::of(a);
+    const std::size_t dense = std::size_t(a.dense), out = std::size_t(a.out);
+    const std::size_t conv1_grad = std::size_t(9) * a.in_c * a.conv1 + a.conv1;
+    const std::size_t conv2_grad = std::size_t(9) * a.conv1 * a.conv2 + a.conv2;
+    add(&FloatBuffers::params, p.total);
+    add(&FloatBuffers::momentum, p.total);
+    add(&FloatBuffers::x, a.input_size());
+    add(&FloatBuffers::c1, a.c1_size());
+    add(&FloatBuffers::d_c1, a.c1_size());
+    add(&FloatBuffers::p1, a.p1_size());
+    add(&FloatBuffers::d_p1, a.p1_size());
+    add(&FloatBuffers::c2, a.c2_size());
+    add(&FloatBuffers::d_c2, a.c2_size());
+    add(&FloatBuffers::p2, a.flat());
+    add(&FloatBuffers::d_p2, a.flat());
+    add(&FloatBuffers::h, dense);
+    add(&FloatBuffers::hd, dense);
+    add(&FloatBuffers::mask, dense);
+    add(&FloatBuffers::d_h, dense);
+    add(&FloatBuffers::d_hd, dense);
+    add(&FloatBuffers::logits, out);
+    add(&FloatBuffers::out, out);
+    add(&FloatBuffers::d_logit, out);
+    add(&FloatBuffers::conv1_partials, network_detail::kGradChunks * conv1_grad);
+    add(&FloatBuffers::conv2_partials, network_detail::kGradChunks * conv2_grad);
+    add(&FloatBuffers::conv1_grad, conv1_grad);
+    add(&FloatBuffers::conv2_grad, conv2_grad);
+    add(&FloatBuffers::absmax_partials, std::size_t(network_detail::kMaxThreads) * dense);
+    add(&FloatBuffers::absmax, dense);
+    if (listed != kBuffers) throw std::logic_error("FloatLayout: a FloatBuffers member is missing");
+    return l;
+  }
+
+  // The buffers' pointers into `block` (64-byte aligned, `bytes` long).
+  FloatBuffers carve(std::span<std::byte> block) const {
+    FloatBuffers b;
+    for (const Buffer& buffer : buffers) {
+      b.*buffer.member = reinterpret_cast<float*>(block.data() + buffer.offset);
+    }
+    return b;
+  }
+};
+
+// The float buffers are the FloatBuffers base (carve_arena() points them into the arena).
 template <Arch A>
-struct Network<A>::Storage {
+struct Network<A>::Storage : FloatBuffers {
   // The fast kernels keep 16 output channels per vector (float_kernels.hpp, int8_kernels.hpp).
   static_assert(A.conv1 % 16 == 0 && A.conv2 % 16 == 0,
                 "conv filter counts must be multiples of 16");
   static_assert(A.c2_h() >= 2 && A.c2_w() >= 2, "input too small for two conv+pool stages");
   static constexpr ParamLayout L = ParamLayout::of(A);
+  static constexpr FloatLayout kFloats = FloatLayout::of(A);
   static constexpr ConvGeom g1{A.in_h, A.in_w, A.in_c, A.conv1};
   static constexpr ConvGeom g2{A.p1_h(), A.p1_w(), A.conv1, A.conv2};
-  static constexpr std::size_t kConv1Grad = std::size_t(9) * A.in_c * A.conv1 + A.conv1;
-  static constexpr std::size_t kConv2Grad = std::size_t(9) * A.conv1 * A.conv2 + A.conv2;
 
+  // The float buffers, then the int8 copy's block.
   static constexpr std::size_t arena_bytes() {
-    std::size_t b = 0;
-    b += 2 * Arena::bytes_for<float>(L.total);               // params, momentum
-    b += Arena::bytes_for<float>(A.input_size());            // x
-    b += 2 * Arena::bytes_for<float>(A.c1_size());           // c1, d_c1
-    b += 2 * Arena::bytes_for<float>(A.p1_size());           // p1, d_p1
-    b += 2 * Arena::bytes_for<float>(A.c2_size());           // c2, d_c2
-    b += 2 * Arena::bytes_for<float>(A.flat());              // p2, d_p2
-    b += 5 * Arena::bytes_for<float>(std::size_t(A.dense));  // h, hd, mask, d_h, d_hd
-    b += 3 * Arena::bytes_for<float>(std::size_t(A.out));    // logits, out, d_logit
-    b += Arena::bytes_for<float>(network_detail::kGradChunks * kConv1Grad);  // conv1 partials
-    b += Arena::bytes_for<float>(network_detail::kGradChunks * kConv2Grad);  // conv2 partials
-    b += Arena::bytes_for<float>(kConv1Grad) + Arena::bytes_for<float>(kConv2Grad);  // sums
-    b += Arena::bytes_for<float>(std::size_t(network_detail::kMaxThreads) *
-                                 A.dense);               // absmax partials
-    b += Arena::bytes_for<float>(std::size_t(A.dense));  // absmax
-    b += Int8Network<A>::kArenaBytes + Arena::kAlign;
-    return b;
+    return kFloats.bytes + Int8Network<A>::kArenaBytes + Arena::kAlign;
   }
 
   explicit Storage(const NetworkOptions& o)
@@ -74,38 +159,20 @@ struct Network<A>::Storage {
         isa(supported_isa(o.isa)),
         kernels(float_kernels_for(isa)),
         arena(arena_bytes()),
-        params(arena.take<float>(L.total)),
-        momentum(arena.take<float>(L.total)),
-        x(arena.take<float>(A.input_size())),
-        c1(arena.take<float>(A.c1_size())),
-        d_c1(arena.take<float>(A.c1_size())),
-        p1(arena.take<float>(A.p1_size())),
-        d_p1(arena.take<float>(A.p1_size())),
-        c2(arena.take<float>(A.c2_size())),
-        d_c2(arena.take<float>(A.c2_size())),
-        p2(arena.take<float>(A.flat())),
-        d_p2(arena.take<float>(A.flat())),
-        h(arena.take<float>(A.dense)),
-        hd(arena.take<float>(A.dense)),
-        mask(arena.take<float>(A.dense)),
-        d_h(arena.take<float>(A.dense)),
-        d_hd(arena.take<float>(A.dense)),
-        logits(arena.take<float>(A.out)),
-        out(arena.take<float>(A.out)),
-        d_logit(arena.take<float>(A.out)),
-        conv1_partials(arena.take<float>(network_detail::kGradChunks * kConv1Grad)),
-        conv2_partials(arena.take<float>(network_detail::kGradChunks * kConv2Grad)),
-        conv1_grad(arena.take<float>(kConv1Grad)),
-        conv2_grad(arena.take<float>(kConv2Grad)),
-        absmax_partials(arena.take<float>(std::size_t(network_detail::kMaxThreads) * A.dense)),
-        absmax(arena.take<float>(A.dense)),
-        int8(arena.take_span(Int8Network<A>::kArenaBytes), isa),
+        int8(carve_arena(), isa),
         rng(o.seed) {
     if (o.train.passes < 1) throw std::invalid_argument("nn::Network: train.passes must be >= 1");
     if (!(o.train.learning_rate > 0.0f) || !(o.train.momentum >= 0.0f && o.train.momentum < 1.0f)) {
       throw std::invalid_argument("nn::Network: learning rate must be > 0 and momentum in [0, 1)");
     }
     window = std::clamp(o.calibration_window, 1, network_detail::kMaxCalibration);
+  }
+
+  // The arena in its order: the float block (pointed into by the FloatBuffers base), then the
+  // int8 copy's block, returned for int8's constructor. Called once, from the constructor.
+  std::span<std::byte> carve_arena() {
+    static_cast<FloatBuffers&>(*this) = kFloats.carve(arena.take_span(kFloats.bytes));
+    return arena.take_span(Int8Network<A>::kArenaBytes);
   }
 
   int tasks() const { return pool.threads(); }
@@ -311,31 +378,6 @@ struct Network<A>::Storage {
   Isa isa;
   const FloatKernels& kernels;
   Arena arena;
-  float* params;
-  float* momentum;
-  float* x;
-  float* c1;
-  float* d_c1;
-  float* p1;
-  float* d_p1;
-  float* c2;
-  float* d_c2;
-  float* p2;
-  float* d_p2;
-  float* h;
-  float* hd;
-  float* mask;
-  float* d_h;
-  float* d_hd;
-  float* logits;
-  float* out;
-  float* d_logit;
-  float* conv1_partials;
-  float* conv2_partials;
-  float* conv1_grad;
-  float* conv2_grad;
-  float* absmax_partials;
-  float* absmax;
   bool absmax_valid = false;
   Int8Network<A> int8;
   bool int8_ready = false;

@@ -2,6 +2,7 @@
 // initial weights and dropout masks are the same for a seed on every platform and library.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace bcnav::fw::nn {
@@ -36,6 +37,13 @@ class Rng {
   float uniform01() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); }
   // Uniform in [-limit, limit).
   float uniform(float limit) { return (2.0f * uniform01() - 1.0f) * limit; }
+
+  // The four state words, so a generator can be saved and resumed exactly (replay buffer).
+  std::array<std::uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  // An all-zero state would stay zero forever; callers restore states they saved.
+  void set_state(const std::array<std::uint64_t, 4>& words) {
+    for (int i = 0; i < 4; ++i) s_[i] = words[static_cast<std::size_t>(i)];
+  }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

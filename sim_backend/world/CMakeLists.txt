@@ -5,6 +5,10 @@ add_library(bcnav_sim_world STATIC
   world_loader.cpp
   outline.cpp
   top_down_map.cpp
+  world_rules.cpp            # the 2 m gap and spawn clearance rules
+  world_layouts.cpp          # generated worlds: floor plans
+  world_generator.cpp        # generated worlds: textures, lights, spawns, the file, the checks
+  generated_world_files.cpp  # generated worlds: a set written to a folder
 )
 target_include_directories(bcnav_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(bcnav_sim_world PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
@@ -13,4 +17,6 @@ target_compile_definitions(bcnav_sim_world PUBLIC
   BCNAV_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../worlds")
 bcnav_project_target(bcnav_sim_world)
 # Procedural textures must give the same bytes everywhere: no fused multiply-add contraction.
-set_source_files_properties(texture.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The same holds for the world generator's decisions (a seed gives the same world everywhere).
+set_source_files_properties(texture.cpp world_layouts.cpp world_generator.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -23,3 +23,9 @@ bcnav_gtest(test_controller_alloc LABEL alloc TIMEOUT 600
   SOURCES controller_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
   LIBS bcnav_controller bcnav_hal_loopback bcnav_hal_dds bcnav_test_process)
 add_dependencies(test_controller_alloc bcnav-sim)
+
+# The learner's data path: replay buffer add/sample/read and augmentation allocate nothing after
+# the buffer is made.
+bcnav_gtest(test_learn_alloc LABEL alloc
+  SOURCES learn_alloc_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
+  LIBS bcnav_learn)

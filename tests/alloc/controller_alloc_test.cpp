@@ -40,12 +40,39 @@ struct Variant {
   control::Inference inference;
   bool threaded_learner;
   control::CnnPolicy policy = control::CnnPolicy::kPaper;
+  bool replay = false;  // the ConvNet (64 px) trained from a replay buffer with augmentation
 };
+
+constexpr int kReplayPixels = 64;
 
 std::unique_ptr<control::Learner> make_learner(const Variant& v) {
   nn::NetworkOptions no;
   no.seed = 2;
   const bool int8 = v.inference == control::Inference::kInt8;
+  if (v.replay) {
+    nn::ModelOptions mo;
+    mo.network = no;
+    mo.conv.batch = 8;
+    mo.conv.optimizer.ema = 0.99f;
+    mo.conv_input = kReplayPixels;
+    control::ReplayOptions ro;
+    ro.buffer.capacity = 40;  // fills during the warm-up: the reservoir's replacement runs too
+    ro.batch = 8;
+    ro.updates = 2;
+    ro.augment = learn::default_augment();
+    auto replay = [&] {
+      return std::make_unique<control::ReplayTrainer>(ro, std::size_t(kReplayPixels) * kReplayPixels * 3,
+                                                      8, true);
+    };
+    auto master = nn::make_model(nn::Shape::kConv, 8, mo);
+    if (!v.threaded_learner) {
+      return std::make_unique<control::InlineLearner>(std::move(master), int8, replay());
+    }
+    std::array<std::unique_ptr<nn::Model>, 3> spares;
+    for (auto& sp : spares) sp = nn::make_model(nn::Shape::kConv, 8, mo);
+    return std::make_unique<control::ThreadedLearner>(std::move(master), std::move(spares), int8,
+                                                      std::function<void()>{}, replay());
+  }
   auto master = nn::make_model(nn::Shape::kPaper, 8, no);
   if (!v.threaded_learner) return std::make_unique<control::InlineLearner>(std::move(master), int8);
   std::array<std::unique_ptr<nn::Model>, 3> spares;
@@ -64,6 +91,10 @@ std::size_t measure(hal::Board board, const Variant& v, control::ControllerSumma
   config.mode = v.mode;
   config.inference = v.inference;
   config.cnn_policy = v.policy;
+  if (v.replay) {
+    config.monitor.image_width = kReplayPixels;
+    config.monitor.image_height = kReplayPixels;
+  }
   control::Controller controller(board, *learner, log, config);
   std::atomic<bool> stop{false};
   controller.run(stop, kWarmup * kPeriod);
@@ -89,6 +120,7 @@ std::string variant_name(const ::testing::TestParamInfo<Variant>& info) {
   name += std::string("_") + control::to_string(info.param.inference);
   name += info.param.threaded_learner ? "_threaded" : "_inline";
   name += std::string("_") + control::to_string(info.param.policy);
+  if (info.param.replay) name += "_replay";
   for (char& c : name) {
     if (c == '-') c = '_';
   }
@@ -100,6 +132,10 @@ class LoopbackAlloc : public ::testing::TestWithParam<Variant> {};
 TEST_P(LoopbackAlloc, ControlThreadAllocatesNothing) {
   const Variant v = GetParam();
   sim::SimConfig sc;
+  if (v.replay) {
+    sc.camera.width = kReplayPixels;
+    sc.camera.height = kReplayPixels;
+  }
   hal::loopback::LoopbackBoard board(sc, 20s);
   control::ControllerSummary s;
   EXPECT_EQ(measure(board.board(), v, s), 0u);
@@ -113,7 +149,13 @@ INSTANTIATE_TEST_SUITE_P(
                       Variant{control::Mode::kTrainLaser, control::Inference::kFloat, true},
                       Variant{control::Mode::kTrainCnn, control::Inference::kInt8, true},
                       Variant{control::Mode::kTest, control::Inference::kFloat, false,
-                              control::CnnPolicy::kClearance}),
+                              control::CnnPolicy::kClearance},
+                      Variant{control::Mode::kTrainLaser, control::Inference::kFloat, false,
+                              control::CnnPolicy::kClearance, true},
+                      Variant{control::Mode::kTrainCnn, control::Inference::kInt8, false,
+                              control::CnnPolicy::kClearance, true},
+                      Variant{control::Mode::kTrainCnn, control::Inference::kFloat, true,
+                              control::CnnPolicy::kClearance, true}),
     variant_name);
 
 class DdsAlloc : public ::testing::TestWithParam<Variant> {};

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "nn/convnet/convnet.hpp"
 #include "nn/network.hpp"
 #include "support/alloc_counter.hpp"
 
@@ -51,6 +52,38 @@ TEST(NetworkAllocation, PaperNetworkTwoThreads) {
 }
 TEST(NetworkAllocation, AuthorsNetworkOneThread) {
   expect_no_allocation_after_start_up<authors_arch(24)>(1);
+}
+
+// The ConvNet: minibatch training (every optimizer, weight averaging on), float and int8
+// inference, the int8 refresh and the hand-over.
+TEST(NetworkAllocation, ConvNet) {
+  for (const auto kind : {OptimizerKind::kSgdNesterov, OptimizerKind::kAdam, OptimizerKind::kAdamW}) {
+    ConvNetOptions o;
+    o.batch = 8;
+    o.optimizer.kind = kind;
+    o.optimizer.ema = 0.99f;
+    o.optimizer.schedule = LrSchedule::kCosine;
+    o.optimizer.total_steps = 100;
+    const ConvNetArch a = conv_arch(8);
+    ConvNet learner(a, o), inference(a, o);
+    std::vector<std::uint8_t> images(a.input_size() * 8);
+    for (std::size_t i = 0; i < images.size(); ++i) images[i] = static_cast<std::uint8_t>(i * 13 % 251);
+    std::vector<float> targets(8 * 8, 0.25f), out(8);
+    const auto one = std::span<const std::uint8_t>(images).first(a.input_size());
+    learner.forward(one, out);
+    const std::size_t before = test::heap_allocations();
+    for (int i = 0; i < 2; ++i) {
+      learner.train_batch(images, targets, 8);
+      learner.train_batch(std::span<const std::uint8_t>(images).first(3 * a.input_size()),
+                          std::span<const float>(targets).first(24), 3);
+      learner.forward(one, out);
+      learner.refresh_int8();
+      learner.forward_int8(one, out);
+      inference.copy_weights_from(learner);
+      inference.forward(one, out);
+    }
+    EXPECT_EQ(test::heap_allocations() - before, 0u) << to_string(kind);
+  }
 }
 
 }  // namespace

@@ -8,17 +8,16 @@
 #include <limits>
 #include <numbers>
 
+#include "nav/cnn_paper_policy.hpp"
 #include "world/outline.hpp"
 
 namespace bcnav::tools::analysis {
 
 std::vector<int> front_cells(int d, double half_angle_deg) {
   std::vector<int> out;
+  const double half_angle_rad = half_angle_deg * std::numbers::pi / 180.0;
   for (int t = 0; t < d; ++t) {
-    // Angle of cell t folded into (-180, 180]: cell d-1 is just right of straight ahead.
-    double a = t * 360.0 / d;
-    if (a > 180.0) a -= 360.0;
-    if (std::abs(a) <= half_angle_deg + 1e-9) out.push_back(t);
+    if (fw::nav::is_front_cell(t, d, half_angle_rad)) out.push_back(t);
   }
   return out;
 }
@@ -202,6 +201,10 @@ EpisodeMetrics compute_episode_metrics(const Track& track, const FloorGrid& grid
     m.stored_mse = stored_sum / m.frames;
   }
   m.front_mse = front_n > 0 ? front_sum / front_n : 0.0;
+  if (d > 0 && n_cell[0] > 0) m.cell0_mse = err2[0] / n_cell[0];
+  m.blocked_ahead_rule = blocked_ahead_rule_name(options.blocked_ahead_rule);
+  m.blocked_ahead = count_blocked_ahead(options.blocked_ahead_rule, track.frames);
+  m.blocked_ahead_rates = blocked_ahead_rates(m.blocked_ahead);
   m.per_cell_mse.assign(static_cast<std::size_t>(d), 0.0);
   double base_sum = 0.0;
   int base_cells = 0;

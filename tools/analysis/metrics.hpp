@@ -5,9 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "analysis/blocked_ahead.hpp"
 #include "analysis/track.hpp"
 #include "world/world.hpp"
 
@@ -18,6 +20,8 @@ struct MetricsOptions {
   double blocked_speed_mps = 0.05;  // |forward_mps| below this counts as blocked
   double front_half_angle_deg = 45.0;
   int spawn = 0;  // the flood fill of the reachable floor starts at this spawn
+  // The driving policy's "blocked ahead" test for the blocked-ahead counts (kNone: not made).
+  BlockedAheadRule blocked_ahead_rule = BlockedAheadRule::kNone;
 };
 
 // The world's free floor on a square grid: a cell is free when its centre is at least the
@@ -44,8 +48,9 @@ struct Coverage {
 };
 Coverage floor_coverage(const FloorGrid& grid, const std::vector<PoseSample>& poses);
 
-// Cells within +-half_angle of straight ahead (cell t at t * 360 / d degrees; 1e-9 tolerance,
-// the controller's is_front_cell): b8 -> {0, 1, 7}, b12 -> {0, 1, 11}, b24 -> {0..3, 21..23}.
+// Cells within +-half_angle of straight ahead (cell t at t * 360 / d degrees), selected by the
+// policies' own nav::is_front_cell (1e-9 rad tolerance): b8 -> {0, 1, 7}, b12 -> {0, 1, 11},
+// b24 -> {0..3, 21..23}.
 std::vector<int> front_cells(int d, double half_angle_deg = 45.0);
 
 // Mean over the frame's `count` cells of (predicted - target)^2, recomputed from the arrays.
@@ -73,10 +78,20 @@ struct EpisodeMetrics {
   std::vector<double> per_cell_mse;  // cell_count entries, mean over frames
   std::vector<int> front;            // the front cells used
   double front_mse = 0;              // mean over frames and front cells
+  // Added after the first results.json files (absent there: NaN, "" and 0 when read back).
+  // Cell 0 (straight ahead) alone, mean over frames; NaN without frames.
+  double cell0_mse = std::numeric_limits<double>::quiet_NaN();
   // The per-cell-mean predictor: each cell predicted by its mean target over the episode.
   // Its MSE is the mean over cells of each cell's target variance; a CNN that does not beat
   // it has learned nothing beyond the average label.
   double baseline_mean_mse = 0;
+  // The driving policy's blocked-ahead decision on the targets (truth) and on the predictions,
+  // per frame (blocked_ahead.hpp); rule "" and zero counts when the prediction drives nothing.
+  std::string blocked_ahead_rule;
+  BlockedAheadCounts blocked_ahead;
+  BlockedAheadRates blocked_ahead_rates{std::numeric_limits<double>::quiet_NaN(),
+                                        std::numeric_limits<double>::quiet_NaN(),
+                                        std::numeric_limits<double>::quiet_NaN()};
   // Driving.
   int contacts = 0;  // CONTACT_BEGIN samples
   double distance_m = 0;

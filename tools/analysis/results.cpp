@@ -29,10 +29,16 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Issue targets for the boundary variants that should navigate.
+// Issue targets for the boundary variants that should navigate (b8, b12, b24).
 constexpr double kMaxContactsPer100m = 1.0;
 constexpr double kMinCollisionFree = 0.9;
-constexpr double kMaxMse = 0.03;
+constexpr double kMinCoverageVsLaser = 0.6;   // coverage at least 60% of the laser's
+constexpr double kMaxBlockedVsLaser = 0.15;   // blocked at most the laser's + 15 points
+constexpr double kMaxCell0Mse = 0.015;
+constexpr double kMinBlockedAheadRight = 0.95;
+constexpr double kMaxFrontMse = 0.05;
+// The upper-bound baseline the CNN variants' coverage and blocked time are compared with.
+constexpr const char* kLaserVariant = "laser";
 // Paper: training loss settles at 0.02-0.05.
 constexpr double kPaperLossLo = 0.02, kPaperLossHi = 0.05;
 // "Grid cells not predictable": the CNN does not beat the per-cell-mean predictor by more
@@ -84,8 +90,8 @@ GroupResult aggregate(const std::vector<const EpisodeResult*>& eps, const std::s
   g.variant = variant;
   g.seed = seed;
   g.world = world;
-  double mse = 0, front = 0, base = 0, cov = 0;
-  int front_frames = 0;
+  double mse = 0, front = 0, base = 0, cov = 0, cell0 = 0;
+  int front_frames = 0, cell0_frames = 0;
   for (const EpisodeResult* e : eps) {
     const EpisodeMetrics& m = e->metrics;
     ++g.episodes;
@@ -97,6 +103,15 @@ GroupResult aggregate(const std::vector<const EpisodeResult*>& eps, const std::s
       front += m.front_mse * m.frames;
       front_frames += m.frames;
     }
+    if (std::isfinite(m.cell0_mse)) {
+      cell0 += m.cell0_mse * m.frames;
+      cell0_frames += m.frames;
+    }
+    if (!m.blocked_ahead_rule.empty()) {
+      if (g.blocked_ahead_rule.empty()) g.blocked_ahead_rule = m.blocked_ahead_rule;
+      if (g.blocked_ahead_rule != m.blocked_ahead_rule) g.blocked_ahead_rule = "mixed";
+    }
+    add_counts(g.blocked_ahead, m.blocked_ahead);
     if (g.per_cell_mse.size() < m.per_cell_mse.size()) g.per_cell_mse.resize(m.per_cell_mse.size());
     for (std::size_t k = 0; k < m.per_cell_mse.size(); ++k) g.per_cell_mse[k] += m.per_cell_mse[k] * m.frames;
     g.contacts += m.contacts;
@@ -112,6 +127,8 @@ GroupResult aggregate(const std::vector<const EpisodeResult*>& eps, const std::s
     for (double& c : g.per_cell_mse) c /= g.frames;
   }
   if (front_frames > 0) g.front_mse = front / front_frames;
+  if (cell0_frames > 0) g.cell0_mse = cell0 / cell0_frames;
+  g.blocked_ahead_rates = blocked_ahead_rates(g.blocked_ahead);
   if (g.episodes > 0) {
     g.collision_free_fraction = static_cast<double>(g.collision_free) / g.episodes;
     g.coverage = cov / g.episodes;
@@ -121,6 +138,45 @@ GroupResult aggregate(const std::vector<const EpisodeResult*>& eps, const std::s
                                            : std::numeric_limits<double>::infinity();
   g.blocked_fraction = g.duration_s > 0 ? g.blocked_s / g.duration_s : 0.0;
   return g;
+}
+
+// The laser baseline's episodes by (seed, world, episode index): the same spawn and simulation
+// seed as the CNN variants' episode of that key.
+using EpisodeKey = std::tuple<std::uint64_t, std::string, int>;
+using LaserEpisodes = std::map<EpisodeKey, const EpisodeResult*>;
+
+LaserEpisodes laser_episodes(const std::vector<EpisodeResult>& episodes) {
+  LaserEpisodes out;
+  for (const EpisodeResult& e : episodes) {
+    if (e.variant == kLaserVariant) out.emplace(EpisodeKey{e.seed, e.world, e.episode}, &e);
+  }
+  return out;
+}
+
+// Coverage and blocked time of the group against the laser in the same episodes; only the
+// group's episodes with a laser counterpart count.
+void compare_with_laser(GroupResult& g, const std::vector<const EpisodeResult*>& eps,
+                        const LaserEpisodes& laser) {
+  double cov = 0, laser_cov = 0, blocked = 0, duration = 0, laser_blocked = 0, laser_duration = 0;
+  int n = 0;
+  for (const EpisodeResult* e : eps) {
+    const auto it = laser.find(EpisodeKey{e->seed, e->world, e->episode});
+    if (it == laser.end()) continue;
+    const EpisodeMetrics& l = it->second->metrics;
+    ++n;
+    cov += e->metrics.coverage.fraction;
+    laser_cov += l.coverage.fraction;
+    blocked += e->metrics.blocked_s;
+    duration += e->metrics.duration_s;
+    laser_blocked += l.blocked_s;
+    laser_duration += l.duration_s;
+  }
+  g.laser_episodes = n;
+  if (n == 0) return;
+  g.laser_coverage = laser_cov / n;
+  if (laser_cov > 0) g.coverage_vs_laser = cov / laser_cov;
+  if (laser_duration > 0) g.laser_blocked_fraction = laser_blocked / laser_duration;
+  if (duration > 0 && laser_duration > 0) g.blocked_vs_laser = blocked / duration - g.laser_blocked_fraction;
 }
 
 struct TrainRun {
@@ -177,24 +233,41 @@ std::string nav_evidence(const GroupResult& g) {
          fmt(100 * g.coverage, 1) + "% of the floor covered";
 }
 
+// The issue's targets per boundary variant. A value that is not measured (NaN: no frames, no
+// laser episodes to compare with) is not evaluated, never passed.
 void add_targets(Results& r) {
-  for (const char* v : {"b8", "b12"}) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  for (const char* v : {"b8", "b12", "b24"}) {
     const GroupResult* g = find_variant(r, v);
-    auto add = [&](const char* metric, const char* target, double measured, bool pass) {
+    const bool frames = g != nullptr && g->frames > 0;
+    auto add = [&](const char* metric, const std::string& target, double measured, auto pass) {
       TargetCheck t;
       t.variant = v;
       t.metric = metric;
       t.target = target;
-      t.evaluated = g != nullptr;
-      t.measured = g ? measured : std::numeric_limits<double>::quiet_NaN();
-      t.pass = g != nullptr && pass;
+      t.evaluated = g != nullptr && !std::isnan(measured);
+      t.measured = t.evaluated ? measured : kNaN;
+      t.pass = t.evaluated && pass(measured);
       r.targets.push_back(t);
     };
-    add("contacts_per_100m", "<= 1", g ? g->contacts_per_100m : 0,
-        g && g->contacts_per_100m <= kMaxContactsPer100m);
-    add("collision_free_fraction", ">= 0.90", g ? g->collision_free_fraction : 0,
-        g && g->collision_free_fraction >= kMinCollisionFree);
-    add("mse", "<= 0.03", g ? g->mse : 0, g && g->frames > 0 && g->mse <= kMaxMse);
+    add("contacts_per_100m", "<= 1", g ? g->contacts_per_100m : kNaN,
+        [](double x) { return x <= kMaxContactsPer100m; });
+    add("collision_free_fraction", ">= 0.90", g ? g->collision_free_fraction : kNaN,
+        [](double x) { return x >= kMinCollisionFree; });
+    add("coverage_vs_laser", ">= 0.60 (of the laser's)", g ? g->coverage_vs_laser : kNaN,
+        [](double x) { return x >= kMinCoverageVsLaser; });
+    add("blocked_vs_laser", "<= +0.15 (laser + 15 points)", g ? g->blocked_vs_laser : kNaN,
+        [](double x) { return x <= kMaxBlockedVsLaser; });
+    add("cell0_mse", "<= 0.015", frames ? g->cell0_mse : kNaN,
+        [](double x) { return x <= kMaxCell0Mse; });
+    add("blocked_ahead_right", ">= 0.95", g ? g->blocked_ahead_rates.right : kNaN,
+        [](double x) { return x >= kMinBlockedAheadRight; });
+    add("front_mse", "<= 0.05", frames ? g->front_mse : kNaN,
+        [](double x) { return x <= kMaxFrontMse; });
+    // Below the per-cell-mean predictor on the same frames (its MSE is in the target's text).
+    const double base = frames ? g->baseline_mean_mse : kNaN;
+    add("mse", "< per-cell-mean MSE " + (frames ? fmt(base, 4) : std::string("-")),
+        frames ? g->mse : kNaN, [base](double x) { return x < base; });
   }
 }
 
@@ -310,7 +383,12 @@ Results compute_results(const Manifest& m, const std::string& experiment_dir) {
         e.seed = run.seed;
         e.world = run.world;
         e.episode = run.episode;
-        e.metrics = compute_episode_metrics(track, worlds.grid(run));
+        // The policy the CNN drove with decides "blocked ahead" (the run's, else the
+        // experiment's); the cells are those the recording says the controller predicted.
+        MetricsOptions options;
+        options.blocked_ahead_rule = blocked_ahead_rule(run.policy.empty() ? m.policy : run.policy,
+                                                        track.cells.empty() ? run.cells : track.cells);
+        e.metrics = compute_episode_metrics(track, worlds.grid(run), options);
         e.damage = track.damage;
         r.episodes.push_back(std::move(e));
       } else {
@@ -326,6 +404,7 @@ Results compute_results(const Manifest& m, const std::string& experiment_dir) {
   }
 
   // Groups in the order their first episode appears in the manifest.
+  const LaserEpisodes laser = laser_episodes(r.episodes);
   std::vector<std::tuple<std::string, std::uint64_t, std::string>> keys;
   std::vector<std::string> variants;
   for (const EpisodeResult& e : r.episodes) {
@@ -339,6 +418,7 @@ Results compute_results(const Manifest& m, const std::string& experiment_dir) {
       if (e.variant == v && e.seed == s && e.world == w) eps.push_back(&e);
     }
     r.groups.push_back(aggregate(eps, v, s, w));
+    compare_with_laser(r.groups.back(), eps, laser);
   }
   for (const std::string& v : variants) {
     std::vector<const EpisodeResult*> eps;
@@ -346,6 +426,7 @@ Results compute_results(const Manifest& m, const std::string& experiment_dir) {
       if (e.variant == v) eps.push_back(&e);
     }
     r.variants.push_back(aggregate(eps, v, 0, "all"));
+    compare_with_laser(r.variants.back(), eps, laser);
   }
 
   // Training per (variant, seed, cycle) and per (variant, seed) over all cycles (cycle 0).
@@ -378,8 +459,20 @@ Results compute_results(const Manifest& m, const std::string& experiment_dir) {
   r.notes = {
       "MSE: mean over frames of the per-frame mean over cells of (predicted - target)^2, "
       "recomputed from the recorded bcnav/activations arrays; groups weight episodes by frames.",
-      "Front MSE: cells within +-45 degrees of straight ahead (b8: 7,0,1; b12: 11,0,1).",
+      "Front MSE: cells within +-45 degrees of straight ahead (b8: 7,0,1; b12: 11,0,1; b24: "
+      "21-23,0-3). Cell 0 MSE: the cell looking straight ahead alone.",
       "Mean baseline: predicting each cell's mean target over the episode (its variance).",
+      "Blocked ahead: the driving policy's test, per camera frame, on the laser's targets (the "
+      "truth) and on the predictions - " +
+          blocked_ahead_rule_text(BlockedAheadRule::kClearance) + "; " +
+          blocked_ahead_rule_text(BlockedAheadRule::kPaper) +
+          " (without the clearance policy's smoothing and hysteresis). Right: the fraction of "
+          "frames decided the same; false-open: of the truly blocked frames, the fraction "
+          "predicted open (the dangerous error); false-blocked: of the truly open frames, the "
+          "fraction predicted blocked. Only for CNN-driven boundary variants.",
+      "Against the laser: in the test episodes the laser baseline also ran (same seed, world "
+      "and episode), coverage / the laser's coverage, and blocked fraction minus the laser's "
+      "(percentage points).",
       "Contacts: bcnav/contact samples with phase CONTACT_BEGIN; collision-free: 0 contacts.",
       "Distance: sum of displacements between consecutive bcnav/pose samples.",
       "Blocked: simulated seconds with |forward speed| < 0.05 m/s (turning in place or stopped).",
@@ -478,6 +571,25 @@ void decode(const json& j, std::string_view key, std::vector<T>& v) {
 template <class T, class S>
 concept Either = std::same_as<std::remove_const_t<T>, S>;
 
+// The third argument of a field added after results.json files were first written: a file
+// without it still reads, the member keeping its default (NaN, "" or 0).
+struct AddedLater {};
+constexpr AddedLater added_later;
+
+// The blocked-ahead members, in the episode's and the group's field lists alike.
+template <class S, class F>
+void blocked_ahead_fields(S& s, F&& f) {
+  f("blocked_ahead_rule", s.blocked_ahead_rule, added_later);
+  f("blocked_ahead_frames", s.blocked_ahead.frames, added_later);
+  f("blocked_ahead_right", s.blocked_ahead.right, added_later);
+  f("blocked_ahead_truly_blocked", s.blocked_ahead.truly_blocked, added_later);
+  f("blocked_ahead_false_open", s.blocked_ahead.false_open, added_later);
+  f("blocked_ahead_false_blocked", s.blocked_ahead.false_blocked, added_later);
+  f("blocked_ahead_right_fraction", s.blocked_ahead_rates.right, added_later);
+  f("blocked_ahead_false_open_rate", s.blocked_ahead_rates.false_open, added_later);
+  f("blocked_ahead_false_blocked_rate", s.blocked_ahead_rates.false_blocked, added_later);
+}
+
 template <Either<GroupResult> G, class F>
 void fields(G& g, F&& f) {
   f("variant", g.variant);
@@ -499,6 +611,13 @@ void fields(G& g, F&& f) {
   f("blocked_s", g.blocked_s);
   f("blocked_fraction", g.blocked_fraction);
   f("coverage", g.coverage);
+  f("cell0_mse", g.cell0_mse, added_later);
+  blocked_ahead_fields(g, f);
+  f("laser_episodes", g.laser_episodes, added_later);
+  f("laser_coverage", g.laser_coverage, added_later);
+  f("coverage_vs_laser", g.coverage_vs_laser, added_later);
+  f("laser_blocked_fraction", g.laser_blocked_fraction, added_later);
+  f("blocked_vs_laser", g.blocked_vs_laser, added_later);
 }
 
 // An episode's metrics sit beside its identity, under the names results.json has always had.
@@ -519,6 +638,8 @@ void fields(E& e, F&& f) {
   f("front_cells", m.front);
   f("front_mse", m.front_mse);
   f("baseline_mean_mse", m.baseline_mean_mse);
+  f("cell0_mse", m.cell0_mse, added_later);
+  blocked_ahead_fields(m, f);
   f("contacts", m.contacts);
   f("distance_m", m.distance_m);
   f("contacts_per_100m", m.contacts_per_100m);
@@ -579,17 +700,23 @@ void fields(R& r, F&& f) {
 template <class S>
 void write_fields(json& j, const S& s) {
   j = json::object();
-  fields(s, [&](const char* key, const auto& member) { j[key] = encode(member); });
+  fields(s, [&](const char* key, const auto& member, auto... /*added_later*/) {
+    j[key] = encode(member);
+  });
 }
 
 template <class S>
 void read_fields(const json& j, S& s) {
   if (!j.is_object())
     throw std::runtime_error(std::string("expected an object, got ") + j.type_name());
-  fields(s, [&](const char* key, auto& member) {
+  fields(s, [&](const char* key, auto& member, auto... added) {
     located(key, [&] {
       const auto it = j.find(key);
-      if (it == j.end()) throw std::runtime_error("missing");
+      if (it == j.end()) {
+        // A field added later is absent from older files: the default stays.
+        if constexpr (sizeof...(added) == 0) throw std::runtime_error("missing");
+        return;
+      }
       decode(*it, key, member);
     });
   });
@@ -629,6 +756,16 @@ void write_file(const std::string& path, const std::string& text) {
 
 std::string seed_text(std::uint64_t s) { return s == 0 ? "all" : std::to_string(s); }
 
+// A value that may be absent (NaN: not measured, or an older results.json) as "-".
+std::string opt(double v, int prec) { return std::isnan(v) ? "-" : fmt(v, prec); }
+std::string opt_percent(double fraction, int prec) {
+  return std::isnan(fraction) ? "-" : fmt(100 * fraction, prec) + "%";
+}
+std::string opt_points(double fraction_difference) {
+  if (std::isnan(fraction_difference)) return "-";
+  return (fraction_difference >= 0 ? "+" : "") + fmt(100 * fraction_difference, 1);
+}
+
 }  // namespace
 
 void write_results(const Results& r, const std::string& experiment_dir) {
@@ -643,16 +780,38 @@ void write_results(const Results& r, const std::string& experiment_dir) {
     for (const SkippedRun& s : r.skipped) md << "| " << s.id << " | " << s.status << " | " << s.error << " |\n";
     md << "\n";
   }
+  // Two tables per grouping: how the robot drove, and what the CNN predicted.
   auto group_table = [&](const std::vector<GroupResult>& gs) {
-    md << "| variant | seed | world | episodes | collision-free | MSE | front MSE | mean-baseline MSE "
-          "| contacts | distance m | contacts/100 m | interventions | blocked s | coverage |\n"
+    md << "Driving:\n\n| variant | seed | world | episodes | collision-free | contacts | distance m "
+          "| contacts/100 m | interventions | blocked s | blocked | blocked - laser (points) "
+          "| coverage | coverage / laser |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const GroupResult& g : gs) {
       md << "| " << g.variant << " | " << seed_text(g.seed) << " | " << g.world << " | " << g.episodes
-         << " | " << g.collision_free << "/" << g.episodes << " | " << fmt(g.mse, 4) << " | "
-         << fmt(g.front_mse, 4) << " | " << fmt(g.baseline_mean_mse, 4) << " | " << g.contacts << " | "
+         << " | " << g.collision_free << "/" << g.episodes << " | " << g.contacts << " | "
          << fmt(g.distance_m, 1) << " | " << fmt(g.contacts_per_100m, 2) << " | " << g.interventions
-         << " | " << fmt(g.blocked_s, 1) << " | " << fmt(100 * g.coverage, 1) << "% |\n";
+         << " | " << fmt(g.blocked_s, 1) << " | " << opt_percent(g.blocked_fraction, 0) << " | "
+         << opt_points(g.blocked_vs_laser) << " | " << fmt(100 * g.coverage, 1) << "% | "
+         << opt(g.coverage_vs_laser, 2) << " |\n";
+    }
+    md << "\nPrediction:\n\n| variant | seed | world | frames | MSE | cell 0 MSE | front MSE "
+          "| mean-baseline MSE | blocked-ahead rule | blocked ahead right | false-open "
+          "| false-blocked |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const GroupResult& g : gs) {
+      const bool decided = g.blocked_ahead.frames > 0;
+      md << "| " << g.variant << " | " << seed_text(g.seed) << " | " << g.world << " | " << g.frames
+         << " | " << fmt(g.mse, 4) << " | " << opt(g.cell0_mse, 4) << " | " << fmt(g.front_mse, 4)
+         << " | " << fmt(g.baseline_mean_mse, 4) << " | "
+         << (g.blocked_ahead_rule.empty() ? "-" : g.blocked_ahead_rule) << " | "
+         << (decided ? opt_percent(g.blocked_ahead_rates.right, 1) : "-") << " | "
+         << (decided ? opt_percent(g.blocked_ahead_rates.false_open, 1) + " of " +
+                           std::to_string(g.blocked_ahead.truly_blocked)
+                     : "-")
+         << " | "
+         << (decided ? opt_percent(g.blocked_ahead_rates.false_blocked, 1) + " of " +
+                           std::to_string(g.blocked_ahead.frames - g.blocked_ahead.truly_blocked)
+                     : "-")
+         << " |\n";
     }
     md << "\n";
   };
@@ -664,7 +823,7 @@ void write_results(const Results& r, const std::string& experiment_dir) {
   for (const TargetCheck& t : r.targets) {
     md << "| " << t.variant << " | " << t.metric << " | " << t.target << " | "
        << (t.evaluated ? fmt(t.measured, 3) : "-") << " | "
-       << (!t.evaluated ? "not tested" : t.pass ? "pass" : "FAIL") << " |\n";
+       << (!t.evaluated ? "not evaluated" : t.pass ? "pass" : "FAIL") << " |\n";
   }
   md << "\n## The paper's claims\n\n| claim | measured | verdict |\n|---|---|---|\n";
   for (const ClaimCheck& c : r.claims) md << "| " << c.claim << " | " << c.evidence << " | " << c.verdict << " |\n";
@@ -717,10 +876,26 @@ std::string format_results_table(const Results& r) {
   for (const GroupResult& g : r.groups) row(g);
   o << std::string(118, '-') << "\n";
   for (const GroupResult& g : r.variants) row(g);
+  // The navigation measures beside the laser's, per variant.
+  std::snprintf(line, sizeof line, "\n%-7s %-4s %-18s %9s %-9s %9s %10s %13s %10s %13s\n", "variant",
+                "seed", "world", "cell0MSE", "rule", "ahead ok", "false-open", "false-blocked",
+                "cover/las", "blocked-las");
+  o << line;
+  for (const GroupResult& g : r.variants) {
+    std::snprintf(line, sizeof line, "%-7s %-4s %-18.18s %9s %-9.9s %9s %10s %13s %10s %13s\n",
+                  g.variant.c_str(), seed_text(g.seed).c_str(), g.world.c_str(),
+                  opt(g.cell0_mse, 4).c_str(),
+                  g.blocked_ahead_rule.empty() ? "-" : g.blocked_ahead_rule.c_str(),
+                  opt_percent(g.blocked_ahead_rates.right, 1).c_str(),
+                  opt_percent(g.blocked_ahead_rates.false_open, 1).c_str(),
+                  opt_percent(g.blocked_ahead_rates.false_blocked, 1).c_str(),
+                  opt(g.coverage_vs_laser, 2).c_str(), (std::isnan(g.blocked_vs_laser) ? std::string("-") : opt_points(g.blocked_vs_laser) + " pt").c_str());
+    o << line;
+  }
   o << "\ntargets:\n";
   for (const TargetCheck& t : r.targets) {
     o << "  " << t.variant << " " << t.metric << " " << t.target << ": "
-      << (t.evaluated ? fmt(t.measured, 3) + (t.pass ? " pass" : " FAIL") : "not tested") << "\n";
+      << (t.evaluated ? fmt(t.measured, 3) + (t.pass ? " pass" : " FAIL") : "not evaluated") << "\n";
   }
   o << "paper claims:\n";
   for (const ClaimCheck& c : r.claims) o << "  [" << c.verdict << "] " << c.claim << ": " << c.evidence << "\n";

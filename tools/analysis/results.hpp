@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,23 @@ struct GroupResult {
   double blocked_s = 0;
   double blocked_fraction = 0;  // blocked_s / duration_s
   double coverage = 0;          // mean over episodes of the covered fraction
+  // Added after the first results.json files: a file without them reads NaN, "" and 0.
+  double cell0_mse = std::numeric_limits<double>::quiet_NaN();  // frame-weighted
+  // The driving policy's blocked-ahead decision, targets against predictions, summed over the
+  // episodes' frames (blocked_ahead.hpp); rule "mixed" when the episodes' rules differ.
+  std::string blocked_ahead_rule;
+  BlockedAheadCounts blocked_ahead;
+  BlockedAheadRates blocked_ahead_rates{std::numeric_limits<double>::quiet_NaN(),
+                                        std::numeric_limits<double>::quiet_NaN(),
+                                        std::numeric_limits<double>::quiet_NaN()};
+  // Against the laser baseline in the same episodes (same seed, world and episode index; the
+  // group's episodes without a laser counterpart are left out of these). NaN without any.
+  int laser_episodes = 0;  // episodes matched with a laser episode
+  double laser_coverage = std::numeric_limits<double>::quiet_NaN();  // mean over the matched
+  double coverage_vs_laser = std::numeric_limits<double>::quiet_NaN();  // mean coverage / laser's
+  double laser_blocked_fraction = std::numeric_limits<double>::quiet_NaN();
+  // Blocked fraction over the matched episodes minus the laser's (x 100: percentage points).
+  double blocked_vs_laser = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Training, from the train runs' event logs: per (variant, seed, cycle), and cycle 0 = all
@@ -78,10 +96,13 @@ struct TrainingResult {
 // One target of the issue, for one variant, with the measured value.
 struct TargetCheck {
   std::string variant;
-  std::string metric;     // "contacts_per_100m", "collision_free_fraction", "mse"
+  std::string metric;     // a GroupResult field: "contacts_per_100m", "collision_free_fraction",
+                          // "coverage_vs_laser", "blocked_vs_laser", "cell0_mse",
+                          // "blocked_ahead_right", "front_mse", "mse" (below the mean baseline)
   std::string target;     // e.g. "<= 1"
   double measured = 0;    // NaN when not evaluated
-  bool evaluated = false;  // false: no test episode of this variant
+  bool evaluated = false;  // false: no test episode of this variant, or the value is not
+                           // measured (NaN: no frames, no laser episodes to compare with)
   bool pass = false;
 };
 
@@ -120,7 +141,9 @@ Results compute_results(const Manifest& m, const std::string& experiment_dir);
 // written as "inf": a null contacts_per_100m reads as +inf (contacts with no distance, the
 // only value that ratio had that JSON cannot hold; it is never NaN).
 void write_results(const Results& r, const std::string& experiment_dir);
-// results.json as write_results wrote it. Every field must be there; throws
+// results.json as write_results wrote it. Every field must be there, except those added after
+// the first files were written (GroupResult and EpisodeMetrics say which), which read as NaN,
+// "" or 0 when absent; throws
 // std::runtime_error naming the file and what is wrong (cannot open, not JSON, a field
 // missing or of the wrong type).
 Results read_results(const std::string& results_json);

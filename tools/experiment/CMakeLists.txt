@@ -9,6 +9,12 @@ target_include_directories(bcnav_experiment_plan PUBLIC ${PROJECT_SOURCE_DIR}/to
 target_link_libraries(bcnav_experiment_plan PUBLIC bcnav_analysis)
 bcnav_project_target(bcnav_experiment_plan)
 
+# bcnav_experiment_worlds: the generated training worlds (--generated-train-worlds), written
+# before the plan is made.
+add_library(bcnav_experiment_worlds STATIC generated_worlds.cpp)
+target_link_libraries(bcnav_experiment_worlds PUBLIC bcnav_experiment_plan bcnav_sim_world)
+bcnav_project_target(bcnav_experiment_worlds)
+
 add_executable(bcnav-experiment
   main.cpp          # options, the loop over runs, manifest, results, report
   config.cpp        # config.json: the options and command lines the manifest lacks
@@ -16,9 +22,9 @@ add_executable(bcnav-experiment
   run_executor.cpp  # one run: start order, supervision, stop
   scheduler.cpp     # the runs on --jobs side by side, dependencies first
   progress.cpp)     # the progress line
-target_link_libraries(bcnav-experiment PRIVATE bcnav_experiment_plan bcnav_analysis bcnav_process
-                      bcnav_wire bcnav_hal bcnav_sim_world bcnav_version opencv_core CLI11::CLI11
-                      Threads::Threads)
+target_link_libraries(bcnav-experiment PRIVATE bcnav_experiment_plan bcnav_experiment_worlds
+                      bcnav_analysis bcnav_process bcnav_wire bcnav_hal bcnav_sim_world bcnav_version
+                      opencv_core CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bcnav-experiment PRIVATE
                            BCNAV_SIMBODY_VERSION="${Simbody_VERSION}")
 bcnav_project_target(bcnav-experiment)

@@ -31,6 +31,9 @@ struct ConfigFile {
   std::vector<int> domains;  // one per job; the manifest has the first
   std::string bin_dir;       // where bcnav-sim, bcnav-controller and bcnav-record were run from
   std::string cwd_of_runs;   // the experiment folder, absolute: the children's working directory
+  // --generated-train-worlds / --add-generated-train-worlds: count, seed, mode, folder and the
+  // files (count 0: none; the manifest's train_worlds lists the files too).
+  GeneratedTrainWorlds generated_train_worlds;
   std::vector<RunCommands> runs;
 };
 

@@ -10,6 +10,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <opencv2/core/version.hpp>
 #include <set>
 #include <sstream>
@@ -23,6 +24,7 @@
 #include "common/child.hpp"
 #include "common/domain_claim.hpp"
 #include "experiment/config.hpp"
+#include "experiment/generated_worlds.hpp"
 #include "experiment/monitor.hpp"
 #include "experiment/progress.hpp"
 #include "experiment/protocol.hpp"
@@ -59,12 +61,18 @@ std::string resolve_world(const std::string& w) {
   return is_file ? fs::absolute(w).lexically_normal().string() : w;
 }
 
+// Each world is loaded once (a load makes its textures): the plan asks for every run.
 int spawn_count(const std::string& world) {
+  static std::map<std::string, int> known;
+  if (const auto it = known.find(world); it != known.end()) return it->second;
+  int n = 0;
   try {
-    return static_cast<int>(bcnav::sim::load_world(world).spawns.size());
+    n = static_cast<int>(bcnav::sim::load_world(world).spawns.size());
   } catch (const std::exception&) {
-    return 0;  // bcnav-sim will refuse it and say why; the run then fails with that message
+    n = 0;  // bcnav-sim will refuse it and say why; the run then fails with that message
   }
+  known[world] = n;
+  return n;
 }
 
 // Results over what finished; never throws (a results bug must not hide the runs' outcome).
@@ -134,6 +142,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--infer", c.infer, "float | int8")->check(CLI::IsMember({"float", "int8"}))
       ->capture_default_str();
+  app.add_option("--sampling", c.sampling,
+                 "a boundary cell's distance: ray (the ray in its direction, the paper) | "
+                 "sector-min (the nearest return in its sector); default: the learner's "
+                 "(replay: sector-min, paper: ray)")
+      ->check(CLI::IsMember({"ray", "sector-min"}));
   app.add_option("--policy", c.policy, "the CNN driver: clearance | paper")
       ->check(CLI::IsMember({"clearance", "paper"}))->capture_default_str();
   app.add_option("--train-worlds", train_worlds,
@@ -162,14 +175,57 @@ int main(int argc, char** argv) {
                  "runs side by side, each job on a DDS domain of its own (a lockstep run keeps "
                  "about one core busy)")
       ->check(CLI::Range(1, 16))->capture_default_str();
+  std::string learner_args;
+  app.add_option("--learner", c.learner,
+                 "how the CNN learns: replay (ours: the ConvNet, replay buffer, augmentation, "
+                 "AdamW, weight averaging; sector-min labels; 5 generated worlds after the "
+                 "paper's five) | paper (the paper's network and online SGD, ray labels, its "
+                 "five worlds)")
+      ->check(CLI::IsMember({"paper", "replay"}))->capture_default_str();
+  app.add_option("--learner-args", learner_args,
+                 "more bcnav-controller arguments for the training runs, e.g. \"--updates 2\"");
+  int generated_count = 0, add_generated_count = 0;
+  std::uint64_t generated_seed = 1;
+  app.add_option("--generated-train-worlds", generated_count,
+                 "train on N generated worlds (bcnav-world generate) instead of the paper's five; "
+                 "written to <out>/worlds/")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--add-generated-train-worlds", add_generated_count,
+                 "train on the training worlds, then on N generated worlds (<out>/worlds/)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--generated-seed", generated_seed, "seed of the generated worlds")
+      ->capture_default_str();
   app.add_flag("--dry-run", dry_run, "print the runs and their command lines, start nothing");
   CLI11_PARSE(app, argc, argv);
+  // The way of learning brings its labels and its extra training worlds unless the command
+  // line says otherwise.
+  const ex::LearnerPreset preset = ex::learner_preset(c.learner);
+  if (app.count("--sampling") == 0) c.sampling = preset.sampling;
+  const bool preset_worlds = generated_count == 0 && app.count("--add-generated-train-worlds") == 0 &&
+                             preset.generated_train_worlds > 0;
+  if (preset_worlds) add_generated_count = preset.generated_train_worlds;
+  if (generated_count > 0 && (add_generated_count > 0 || !train_worlds.empty() ||
+                              !extra_train.empty())) {
+    std::fprintf(stderr, "bcnav-experiment: --generated-train-worlds replaces the training worlds: "
+                 "it does not go with --add-generated-train-worlds, --train-worlds or "
+                 "--add-train-worlds (--add-generated-train-worlds adds to those)\n");
+    return 2;
+  }
+  if (app.count("--generated-seed") > 0 && generated_count == 0 && add_generated_count == 0) {
+    std::fprintf(stderr, "bcnav-experiment: --generated-seed needs --generated-train-worlds or "
+                 "--add-generated-train-worlds\n");
+    return 2;
+  }
 
   std::string command;
   for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
 
   c.protocol = protocol;
   c.times = ex::protocol_times(protocol);
+  {
+    std::stringstream words(learner_args);
+    for (std::string w; words >> w;) c.learner_args.push_back(w);
+  }
   const bool custom = segment_s > 0 || test_episode_s > 0 || episodes > 0 ||
                       !train_worlds.empty() || !test_worlds.empty() || !extra_train.empty() ||
                       !extra_test.empty();
@@ -222,6 +278,25 @@ int main(int argc, char** argv) {
   }
 
   const std::string out_dir = fs::absolute(out).lexically_normal().string();
+  // The runs start in the experiment folder: a relative --bin-dir means the caller's folder.
+  bin_dir = fs::absolute(bin_dir).lexically_normal().string();
+  if (generated_count > 0 || add_generated_count > 0) {
+    // Written before the plan (also with --dry-run): the runs name the files, and the plan
+    // reads their spawn poses.
+    if (!preset_worlds) c.protocol = "custom";  // the preset's own worlds are its protocol
+    c.generated.count = generated_count > 0 ? generated_count : add_generated_count;
+    c.generated.seed = generated_seed;
+    c.generated.mode = generated_count > 0 ? "replace" : "add";
+    c.generated.dir = out_dir + "/worlds";
+    try {
+      for (const std::string& line : ex::generate_train_worlds(c))
+        std::printf("generated %s\n", line.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bcnav-experiment: %s\n", e.what());
+      return 1;
+    }
+    std::printf("%d generated training worlds in %s\n", c.generated.count, c.generated.dir.c_str());
+  }
   std::vector<ex::PlannedRun> runs;
   try {
     runs = ex::plan_runs(c, spawn_count);
@@ -233,6 +308,15 @@ int main(int argc, char** argv) {
     for (const auto& r : runs) {
       std::printf("%s  world %s spawn %d  %.0f s\n", r.entry.id.c_str(), r.entry.world_path.c_str(),
                   r.entry.spawn, r.entry.duration_s);
+      auto line = [](const char* program, const std::vector<std::string>& args) {
+        if (args.empty()) return;
+        std::printf("    %s", program);
+        for (const auto& a : args) std::printf(" %s", a.c_str());
+        std::printf("\n");
+      };
+      line("bcnav-sim", r.sim_args);
+      line("bcnav-controller", r.controller_args);
+      line("bcnav-record", r.record_args);
     }
     std::printf("%zu runs on domain %d\n", runs.size(), c.domain);
     return 0;

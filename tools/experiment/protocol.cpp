@@ -49,6 +49,28 @@ struct Common {
   std::uint64_t seed;
 };
 
+}  // namespace
+
+LearnerPreset learner_preset(const std::string& name) {
+  if (name == "paper") return {};
+  if (name == "replay") {
+    LearnerPreset p;
+    p.net_args = {"--net", "conv", "--net-input", "64", "--ema", "0.998"};
+    p.train_args = {"--replay", "2000", "--replay-rule", "reservoir", "--updates", "2",
+                    "--batch", "32", "--augment",
+                    "flip=0.5,brightness=0.3,contrast=0.4,gamma=0.3,saturation=0.8,hue=0.5,"
+                    "channel_shuffle=0.5,grayscale=0.1,noise=0.03"};
+    p.camera_px = 64;
+    p.replay_file = true;
+    p.sampling = "sector-min";
+    p.generated_train_worlds = 5;
+    return p;
+  }
+  throw std::invalid_argument("unknown learner '" + name + "' (paper, replay)");
+}
+
+namespace {
+
 PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const std::string& world,
                     int spawn, int episode, double duration, int run_index, int seed_key) {
   PlannedRun r;
@@ -81,7 +103,8 @@ PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const 
 
   const std::string d = std::to_string(k.c.domain), dur = num(duration);
   r.controller_args = {"--hal", "dds", "--clock", "lockstep", "--domain", d, "--duration", dur,
-                       "--cells", k.cells, "--mode", e.mode, "--policy", k.policy, "--infer",
+                       "--cells", k.cells, "--sampling", k.c.sampling, "--mode", e.mode,
+                       "--policy", k.policy, "--infer",
                        k.c.infer, "--seed", std::to_string(r.controller_seed), "--log",
                        e.event_log, "--stats", e.controller_stats, "--print-every", "0"};
   // The recorder is a second reader of every sensor topic: the simulation holds tick 0 until
@@ -91,6 +114,47 @@ PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const 
                 "--peer-wait", "60", "--seed", std::to_string(r.sim_seed), "--stats", e.sim_stats,
                 "--quiet"};
   if (k.c.record) r.record_args = {"-o", e.recording, "--domain", d};
+  const LearnerPreset p = learner_preset(k.c.learner);
+  // --learner-args override the preset's options of the same name ("--name value" pairs): an
+  // option of the network's goes to every run of the variant, the others to training runs.
+  const std::vector<std::string>& extra = k.c.learner_args;
+  auto overridden = [&](const std::string& option) {
+    return std::find(extra.begin(), extra.end(), option) != extra.end();
+  };
+  auto value_of = [&](const std::string& option) {
+    const auto it = std::find(extra.begin(), extra.end(), option);
+    return it + 1 < extra.end() ? *(it + 1) : std::string();
+  };
+  std::vector<std::string> net, train;
+  for (std::size_t i = 0; i + 1 < p.net_args.size(); i += 2) {
+    net.insert(net.end(), {p.net_args[i], overridden(p.net_args[i]) ? value_of(p.net_args[i])
+                                                                      : p.net_args[i + 1]});
+  }
+  for (std::size_t i = 0; i + 1 < p.train_args.size(); i += 2) {
+    if (!overridden(p.train_args[i])) train.insert(train.end(), {p.train_args[i], p.train_args[i + 1]});
+  }
+  for (std::size_t i = 0; i < extra.size(); ++i) {
+    const bool of_net = std::find(net.begin(), net.end(), extra[i]) != net.end();
+    if (of_net) {
+      ++i;  // its value is already in `net`
+    } else {
+      train.push_back(extra[i]);
+    }
+  }
+  r.controller_args.insert(r.controller_args.end(), net.begin(), net.end());
+  if (phase == "train") {
+    r.controller_args.insert(r.controller_args.end(), train.begin(), train.end());
+    if (p.replay_file) {
+      r.controller_args.insert(r.controller_args.end(),
+                               {"--replay-file", k.variant + "/seed" + std::to_string(k.seed) +
+                                                     "/replay.bin"});
+    }
+  }
+  if (p.camera_px > 0) {
+    // The simulation's camera renders what the network takes.
+    const std::string px = overridden("--net-input") ? value_of("--net-input") : std::to_string(p.camera_px);
+    r.sim_args.insert(r.sim_args.end(), {"--camera-width", px, "--camera-height", px});
+  }
   return r;
 }
 

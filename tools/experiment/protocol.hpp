@@ -34,20 +34,54 @@ inline const std::vector<std::string>& default_test_worlds() {
   return w;
 }
 
+// Training worlds generated for this experiment (bcnav::sim::generate_world, see
+// generated_worlds.hpp): `count` worlds of the set `seed`, written to `dir`, trained on instead
+// of the list (mode "replace") or after it ("add"). count 0: none.
+struct GeneratedTrainWorlds {
+  int count = 0;
+  std::uint64_t seed = 1;
+  std::string mode;                // "replace" | "add"
+  std::string dir;                 // absolute: <out>/worlds
+  std::vector<std::string> files;  // absolute, in training order
+};
+
 struct Config {
   std::string protocol = "default";  // or "custom" once a time or a world list is overridden
   ProtocolTimes times;
   int cycles = 3;  // 1..cycles-1 laser-driven, the last CNN-driven
   std::vector<std::string> train_worlds = default_train_worlds();
   std::vector<std::string> test_worlds = default_test_worlds();
+  GeneratedTrainWorlds generated;  // already in train_worlds once generated
   std::vector<std::string> cells{"b8"};  // one variant each
   std::vector<std::uint64_t> seeds{1};
   std::string infer = "float";
   std::string policy = "clearance";  // the CNN driver
+  std::string sampling = "ray";      // a boundary cell's distance: ray (the paper) | sector-min
   bool baselines = true;             // "laser" and "blind" variants, test episodes only
   bool record = true;                // bcnav-record per run
   int domain = 0;
+  std::string learner = "replay";    // how the CNN learns: learner_preset()
+  std::vector<std::string> learner_args;  // more controller arguments for the training runs
 };
+
+// A way of learning, as the controller's arguments and what it trains on. `paper`: the paper's
+// network (256 px) and its online SGD, one sample at a time, two passes, on the paper's five
+// worlds with its one-ray labels. `replay` (the default): the ConvNet at 64 px trained from a
+// replay buffer with augmentation, AdamW and weight averaging, on sector-minimum labels, in the
+// paper's five worlds and then five generated ones (docs/results.md says why, measured).
+struct LearnerPreset {
+  std::vector<std::string> net_args;    // every run of a variant, tests and baselines too
+  std::vector<std::string> train_args;  // training runs only
+  int camera_px = 0;                    // the simulation's camera (0: its default, 256)
+  bool replay_file = false;             // the replay buffer passes from run to run
+  // What the way of learning also takes, unless the command line says otherwise: the labels'
+  // sampling (--sampling) and generated worlds to train on after the training list
+  // (--add-generated-train-worlds).
+  std::string sampling = "ray";
+  int generated_train_worlds = 0;
+};
+// Throws std::invalid_argument for an unknown name.
+LearnerPreset learner_preset(const std::string& name);
 
 // A world's name as the results show it: the built-in name, or a file's stem.
 std::string world_name(const std::string& name_or_path);

@@ -287,20 +287,31 @@ class Builder {
         std::string("From results.json") +
         (results_.computed ? ", computed now from the runs (results.json or results.md was missing)"
                            : "") +
-        ": contacts and distance sum over the episodes, MSEs are means over their frames "
-        "(definitions under Results below).");
+        ": contacts and distance sum over the episodes, MSEs are means over their frames; "
+        "coverage and blocked time beside the laser baseline's in the same episodes; blocked "
+        "ahead: the driving policy's decision on the predictions against the same decision on "
+        "the laser's targets, per frame (definitions under Results below).");
     const auto table = [](const std::vector<analysis::GroupResult>& gs, bool per_group) {
       std::vector<std::string> head{"variant"};
       if (per_group) head.insert(head.end(), {"seed", "test world"});
       head.insert(head.end(),
                   {"episodes", "collision-free", "distance (m)", "contacts", "contacts / 100 m",
-                   "frames", "MSE", "front MSE", "mean-baseline MSE"});
+                   "coverage", "coverage / laser", "blocked", "blocked - laser (points)", "frames",
+                   "MSE", "cell 0 MSE", "front MSE", "mean-baseline MSE", "blocked ahead right",
+                   "false-open", "false-blocked"});
       std::vector<std::vector<std::string>> rows{head};
       for (const auto& g : gs) {
         std::vector<std::string> row{g.variant};
         if (per_group) row.insert(row.end(), {std::to_string(g.seed), g.world});
         // MSEs of no frames are not measured (the analysis leaves them 0).
         const auto mse = [&](double v) { return g.frames > 0 ? fmt(v, 4) : std::string("-"); };
+        // Fractions as percentages; absent (NaN, e.g. an older results.json) as "-".
+        const auto percent = [](double v) { return std::isfinite(v) ? fmt(100 * v, 1) + "%" : "-"; };
+        const auto points = [](double v) {
+          return std::isfinite(v) ? (v >= 0 ? "+" : "") + fmt(100 * v, 1) : std::string("-");
+        };
+        const bool decided = g.blocked_ahead.frames > 0;
+        const auto ahead = [&](double v) { return decided ? percent(v) : std::string("-"); };
         row.insert(
             row.end(),
             {std::to_string(g.episodes),
@@ -308,7 +319,10 @@ class Builder {
                  fmt(g.collision_free_fraction, 2) + ")",
              fmt(g.distance_m, 1), std::to_string(g.contacts),
              std::isinf(g.contacts_per_100m) ? "inf (no distance)" : fmt(g.contacts_per_100m, 2),
-             std::to_string(g.frames), mse(g.mse), mse(g.front_mse), mse(g.baseline_mean_mse)});
+             percent(g.coverage), fmt(g.coverage_vs_laser, 2), percent(g.blocked_fraction),
+             points(g.blocked_vs_laser), std::to_string(g.frames), mse(g.mse), mse(g.cell0_mse),
+             mse(g.front_mse), mse(g.baseline_mean_mse), ahead(g.blocked_ahead_rates.right),
+             ahead(g.blocked_ahead_rates.false_open), ahead(g.blocked_ahead_rates.false_blocked)});
         rows.push_back(std::move(row));
       }
       return html_table(rows);

@@ -4,6 +4,8 @@
 //   bcnav-world check FILE|NAME...            load each, print OK or "file:line: reason"
 //   bcnav-world map WORLD -o map.png          top-down map (walls, obstacles, spawn poses)
 //   bcnav-world view WORLD -o cam.png         the robot camera's view from a spawn or a pose
+//   bcnav-world generate --seed S --count N --out DIR [--prefix gen]
+//                                             random training worlds DIR/gen_S_<i>.yaml
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdint>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "sensors/camera.hpp"
+#include "world/generated_world_files.hpp"
 #include "world/outline.hpp"
 #include "world/top_down_map.hpp"
 #include "world/world_loader.hpp"
@@ -91,6 +94,42 @@ int cmd_map(const std::string& world_name, const std::string& out, double ppm) {
   style.pixels_per_m = ppm;
   write_png(out, render_top_down_map(w, style));
   std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
+struct GenerateOptions {
+  std::uint64_t seed = 1;
+  int count = 1;
+  std::string out;
+  std::string prefix = "gen";
+  std::vector<std::string> layouts;
+};
+
+// The generated worlds keep away from the built-in test worlds' colours, so that those stay
+// novel to a network trained on generated worlds.
+int cmd_generate(const GenerateOptions& o) {
+  GeneratorConfig config;
+  for (const std::string& l : o.layouts) {
+    LayoutKind kind;
+    if (!layout_kind_from_string(l, kind)) {
+      std::string known;
+      for (int k = 0; k < kLayoutKindCount; ++k) {
+        known += std::string(k ? ", " : "") + to_string(static_cast<LayoutKind>(k));
+      }
+      throw CLI::ValidationError("--layouts", "unknown layout '" + l + "' (known: " + known + ")");
+    }
+    config.layouts.push_back(kind);
+  }
+  std::vector<World> test_worlds;
+  for (const std::string& name : builtin_world_names()) {
+    World w = load_world(name);
+    if (w.test_world) test_worlds.push_back(std::move(w));
+  }
+  config.avoid_colors = texture_colors(test_worlds);
+  for (const GeneratedWorldFile& f :
+       write_generated_worlds(config, o.seed, o.count, o.out, o.prefix)) {
+    std::printf("%s  -> %s\n", describe(f).c_str(), f.path.c_str());
+  }
   return 0;
 }
 
@@ -204,6 +243,22 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   view->add_option("--seed", view_opt.seed, "noise seed")->capture_default_str();
 
+  GenerateOptions gen_opt;
+  CLI::App* generate = app.add_subcommand(
+      "generate", "write random training worlds DIR/<prefix>_<seed>_<i>.yaml from a seed");
+  generate->add_option("--seed", gen_opt.seed, "seed of the set of worlds")->required();
+  generate->add_option("--count", gen_opt.count, "number of worlds")
+      ->check(CLI::Range(1, 100000))
+      ->required();
+  generate->add_option("--out", gen_opt.out, "folder to write them to (created)")->required();
+  generate->add_option("--prefix", gen_opt.prefix, "file and world name prefix")
+      ->capture_default_str();
+  generate
+      ->add_option("--layouts", gen_opt.layouts,
+                   "draw only these layouts, comma list: room, l_shape, t_shape, u_shape, "
+                   "corridors, partitions, hall (default: all)")
+      ->delimiter(',');
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -218,6 +273,9 @@ int run(int argc, char** argv) {
     }
     if (view->parsed()) {
       return cmd_view(view_opt);
+    }
+    if (generate->parsed()) {
+      return cmd_generate(gen_opt);
     }
   } catch (const CLI::Error& e) {
     return app.exit(e);

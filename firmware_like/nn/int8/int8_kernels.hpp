@@ -1,6 +1,8 @@
 // The int8 kernels of the fast path as a table of functions per instruction set (portable C++,
-// AVX2, AVX-512 VNNI). Internal to bcnav_nn_int8 (and its tests); Int8Network picks a table
-// by its Isa. Every table computes bit-identical results: they differ only in speed.
+// AVX2, AVX-512 VNNI), like the float kernels' (nn/kernels/float_kernels.hpp). Internal to
+// bcnav_nn_int8 (and its tests); Int8Network picks a table by its Isa. Every table computes
+// bit-identical results, equal to Int8Network's forward_reference() (int8_reference.cpp): they
+// differ only in speed.
 //
 // Activations reach the kernels "biased": u = q + 128 as uint8, the unsigned operand of
 // vpdpbusd. The kernels compute sum(u * w) + bias; the caller has folded the input zero point
@@ -84,10 +86,11 @@ struct Int8Kernels {
 // The table for supported_isa(isa): `isa`, or the best ISA below it that this CPU runs.
 const Int8Kernels& int8_kernels(Isa isa);
 
+// One per file: int8_kernels_portable.cpp, int8_kernels_avx2.cpp and int8_kernels_avx512.cpp
+// (those two: int8_kernels_impl.inl, written once). Where the x86 files are not built
+// (BCNAV_NN_X86 0) the AVX2 and AVX-512 tables are the portable one.
 const Int8Kernels& int8_kernels_portable();
-#if defined(BCNAV_NN_X86)
 const Int8Kernels& int8_kernels_avx2();    // requires avx2_supported()
 const Int8Kernels& int8_kernels_avx512();  // requires avx512_supported()
-#endif
 
 }  // namespace bcnav::fw::nn::int8k

@@ -1,4 +1,7 @@
-// Portable C++ int8 kernels (any processor), and the run-time choice of a kernel table.
+// The portable int8 kernels (any processor): plain loops over the VNNI weight layout, written
+// for the compiler to vectorise (the lane loops have run-time trip counts). The x86 kernels
+// share one template instead (int8_kernels_impl.inl), whose fully unrolled register blocks a
+// plain-C++ vector type would turn into scalar code here. Same bits as every other table.
 #include <cmath>
 #include <cstring>
 
@@ -101,19 +104,6 @@ void quantize_rows(int k, int k_pad, const float* w, const float* inv_scale, std
 const Int8Kernels& int8_kernels_portable() {
   static const Int8Kernels k{"portable", conv3x3_pool, dense_u8s8, requantize, quantize_rows};
   return k;
-}
-
-const Int8Kernels& int8_kernels(Isa isa) {
-  switch (supported_isa(isa)) {
-#if defined(BCNAV_NN_X86)
-    case Isa::kAvx512:
-      return int8_kernels_avx512();
-    case Isa::kAvx2:
-      return int8_kernels_avx2();
-#endif
-    default:
-      return int8_kernels_portable();
-  }
 }
 
 }  // namespace bcnav::fw::nn::int8k

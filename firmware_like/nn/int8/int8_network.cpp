@@ -1,3 +1,6 @@
+// Int8Engine: the refresh (quantization of the float master weights and the calibrated
+// ranges into the arena) and the fast forward pass through the kernel table of its Isa. The
+// plain-loop forward_reference() is in int8_reference.cpp.
 #include "nn/int8/int8_network.hpp"
 
 #include <cmath>
@@ -5,6 +8,7 @@
 #include <stdexcept>
 
 #include "nn/int8/int8_kernels.hpp"
+#include "nn/int8/int8_requant_arrays.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
@@ -19,20 +23,6 @@ const Int8Kernels& kernels_of(const void* p) {
 float sigmoid(float v) {
   return 1.0f / (1.0f + std::exp(-v));
 }
-
-// The 5 per-channel int32 arrays of a conv layer's requantization.
-struct RqArrays {
-  std::int32_t *mult, *lshift, *rshift, *mask, *half;
-  static RqArrays at(std::int32_t* p, int c) { return {p, p + c, p + 2 * c, p + 3 * c, p + 4 * c}; }
-  void set(int i, QuantizedMultiplier m) const {
-    mult[i] = m.multiplier;
-    lshift[i] = m.shift > 0 ? m.shift : 0;
-    rshift[i] = m.shift > 0 ? 0 : -m.shift;
-    mask[i] = static_cast<std::int32_t>((std::int64_t(1) << rshift[i]) - 1);
-    half[i] = mask[i] >> 1;
-  }
-  QuantizedMultiplier get(int i) const { return {mult[i], lshift[i] - rshift[i]}; }
-};
 
 Requant make_requant(const RqArrays& r, TensorQuant out, bool relu) {
   Requant rq;
@@ -229,7 +219,7 @@ void Int8Engine::refresh(std::span<const float> params, const ActivationRanges& 
   }
 }
 
-// h from dense1's accumulators, then dense2 and the sigmoid (shared by both paths: scalar).
+// h from dense1's accumulators (shared by both paths: scalar).
 void Int8Engine::dense_outputs() {
   const std::int32_t* acc3 = at<std::int32_t>(l_.acc3);
   const std::int32_t* rq3 = at<std::int32_t>(l_.rq3);
@@ -240,6 +230,13 @@ void Int8Engine::dense_outputs() {
     hq[o] = requantize(acc3[o], {rq3[2 * o], rq3[2 * o + 1]}, qh_.zero_point, lo, 127);
     hu[o] = static_cast<std::uint8_t>(hq[o] + 128);
   }
+}
+
+// The sigmoid of the dequantized logits (shared by both paths).
+void Int8Engine::sigmoid_outputs(std::span<float> out) const {
+  const std::int32_t* logits = at<std::int32_t>(l_.logits);
+  const float* s4 = at<float>(l_.s4);
+  for (int o = 0; o < a_.out; ++o) out[o] = sigmoid(static_cast<float>(logits[o]) * s4[o]);
 }
 
 void Int8Engine::forward(std::span<const std::uint8_t> rgb, std::span<float> out,
@@ -304,99 +301,9 @@ void Int8Engine::forward(std::span<const std::uint8_t> rgb, std::span<float> out
     });
   }
   dense_outputs();
-  std::int32_t* logits = at<std::int32_t>(l_.logits);
   k.dense_u8s8(static_cast<int>(l_.k4_pad), at<std::uint8_t>(l_.hu), at<std::int8_t>(l_.w4),
-               at<std::int32_t>(l_.b4f), logits, 0, a_.out);
-  const float* s4 = at<float>(l_.s4);
-  for (int o = 0; o < a_.out; ++o) out[o] = sigmoid(static_cast<float>(logits[o]) * s4[o]);
-}
-
-void Int8Engine::forward_reference(std::span<const std::uint8_t> rgb, std::span<float> out) {
-  if (rgb.size() < a_.input_size() || out.size() < std::size_t(a_.out)) {
-    throw std::invalid_argument("Int8Network::forward_reference: sizes");
-  }
-  const TensorQuant q0 = input_quant();
-
-  // A 3x3 valid conv on int8 (q - z_in) with requantization and fused ReLU, then 2x2 pooling.
-  auto conv = [](const auto& in_q, std::int32_t z_in, int h, int w, int ci_n, int co_n,
-                 const std::int8_t* wq, const std::int32_t* bias, const RqArrays& rq,
-                 TensorQuant q_out, std::int8_t* out_q) {
-    for (int y = 0; y < h - 2; ++y) {
-      for (int x = 0; x < w - 2; ++x) {
-        for (int co = 0; co < co_n; ++co) {
-          std::int64_t acc = bias[co];
-          for (int ky = 0; ky < 3; ++ky) {
-            for (int kx = 0; kx < 3; ++kx) {
-              for (int ci = 0; ci < ci_n; ++ci) {
-                const std::int32_t v =
-                    in_q(std::size_t((y + ky) * w + (x + kx)) * ci_n + ci) - z_in;
-                acc += std::int64_t(v) * wq[((std::size_t(ky) * 3 + kx) * ci_n + ci) * co_n + co];
-              }
-            }
-          }
-          out_q[(std::size_t(y) * (w - 2) + x) * co_n + co] =
-              requantize(wrap_to_int32(acc), rq.get(co), q_out.zero_point, q_out.zero_point, 127);
-        }
-      }
-    }
-  };
-  auto pool2 = [](const std::int8_t* in, int h, int w, int c, std::int8_t* o) {
-    for (int py = 0; py < h / 2; ++py) {
-      for (int px = 0; px < w / 2; ++px) {
-        for (int ch = 0; ch < c; ++ch) {
-          std::int8_t m = -128;
-          for (int dy = 0; dy < 2; ++dy) {
-            for (int dx = 0; dx < 2; ++dx) {
-              const std::int8_t v = in[(std::size_t(2 * py + dy) * w + 2 * px + dx) * c + ch];
-              m = v > m ? v : m;
-            }
-          }
-          o[(std::size_t(py) * (w / 2) + px) * c + ch] = m;
-        }
-      }
-    }
-  };
-
-  // Input: q = pixel - 128 (scale 1/255, zero point -128).
-  const std::uint8_t* px = rgb.data();
-  conv([px](std::size_t i) { return std::int32_t(px[i]) - 128; }, q0.zero_point, a_.in_h, a_.in_w,
-       a_.in_c, a_.conv1, at<std::int8_t>(l_.w1_plain), at<std::int32_t>(l_.b1),
-       RqArrays::at(at<std::int32_t>(l_.rq1), a_.conv1), q1_, at<std::int8_t>(l_.c1));
-  pool2(at<std::int8_t>(l_.c1), a_.c1_h(), a_.c1_w(), a_.conv1, at<std::int8_t>(l_.p1q));
-  const std::int8_t* p1 = at<std::int8_t>(l_.p1q);
-  conv([p1](std::size_t i) { return std::int32_t(p1[i]); }, q1_.zero_point, a_.p1_h(), a_.p1_w(),
-       a_.conv1, a_.conv2, at<std::int8_t>(l_.w2_plain), at<std::int32_t>(l_.b2),
-       RqArrays::at(at<std::int32_t>(l_.rq2), a_.conv2), q2_, at<std::int8_t>(l_.c2));
-  pool2(at<std::int8_t>(l_.c2), a_.c2_h(), a_.c2_w(), a_.conv2, at<std::int8_t>(l_.p2q));
-
-  // dense1 on (q - z).
-  const std::int8_t* p2 = at<std::int8_t>(l_.p2q);
-  const std::int8_t* w3 = at<std::int8_t>(l_.w3);
-  std::int32_t* acc3 = at<std::int32_t>(l_.acc3);
-  for (int o = 0; o < a_.dense; ++o) {
-    std::int64_t acc = at<std::int32_t>(l_.b3)[o];
-    const std::int8_t* row = w3 + std::size_t(o) * l_.k3_pad;
-    for (std::size_t i = 0; i < a_.flat(); ++i) {
-      acc += std::int64_t(std::int32_t(p2[i]) - q2_.zero_point) * row[i];
-    }
-    acc3[o] = wrap_to_int32(acc);
-  }
-  dense_outputs();
-
-  // dense2 on (h - z_h), dequantized to float.
-  const std::int8_t* hq = at<std::int8_t>(l_.hq);
-  const std::int8_t* w4 = at<std::int8_t>(l_.w4);
-  std::int32_t* logits = at<std::int32_t>(l_.logits);
-  const float* s4 = at<float>(l_.s4);
-  for (int o = 0; o < a_.out; ++o) {
-    std::int64_t acc = at<std::int32_t>(l_.b4)[o];
-    for (int i = 0; i < a_.dense; ++i) {
-      acc +=
-          std::int64_t(std::int32_t(hq[i]) - qh_.zero_point) * w4[std::size_t(o) * l_.k4_pad + i];
-    }
-    logits[o] = wrap_to_int32(acc);
-    out[o] = sigmoid(static_cast<float>(logits[o]) * s4[o]);
-  }
+               at<std::int32_t>(l_.b4f), at<std::int32_t>(l_.logits), 0, a_.out);
+  sigmoid_outputs(out);
 }
 
 }  // namespace bcnav::fw::nn

@@ -16,9 +16,10 @@
 //   - dense2 (the logits) is not requantized: its int32 accumulators are dequantized straight
 //     to float (acc * s_h * s_w[o]) and the sigmoid is applied in float.
 //
-// Two forward paths: forward_reference() (plain loops over the TFLite integer definition:
-// conv -> requantize -> pool) and forward() (fused kernels for the Isa: AVX-512 VNNI, AVX2 or
-// portable C++), which agree bit for bit, whatever the thread count.
+// Two forward paths: forward_reference() (int8_reference.cpp: plain loops over the TFLite
+// integer definition: conv -> requantize -> pool) and forward() (the fused kernels of the Isa,
+// int8_kernels.hpp: AVX-512 VNNI, AVX2 or portable C++, written once in int8_kernels_impl.inl),
+// which agree bit for bit, whatever the thread count.
 //
 // All storage (int8 weights in plain and packed layouts, int32 biases, multipliers, activation
 // buffers) lives in a caller-owned arena; nothing is allocated after construction.
@@ -155,7 +156,8 @@ class Int8Engine {
   T* at(std::size_t offset) const {
     return reinterpret_cast<T*>(base_ + offset);
   }
-  void dense_outputs();
+  void dense_outputs();                              // hq, hu from acc3
+  void sigmoid_outputs(std::span<float> out) const;  // out from logits
 
   Arch a_;
   Int8Layout l_;

@@ -1,6 +1,7 @@
 // The scalar arithmetic of TensorFlow Lite's int8 post-training quantization, used by the
-// int8 network's refresh (to derive parameters) and by its reference forward pass. The vector
-// kernels (int8_kernels_*.cpp) reimplement exactly the same integer functions lane by lane.
+// int8 network's refresh (to derive parameters) and by its reference forward pass
+// (int8_reference.cpp). The kernels (int8_kernels_impl.inl for AVX2 and AVX-512,
+// int8_kernels_portable.cpp) reimplement exactly the same integer functions lane by lane.
 //
 //   real value r  ~  scale * (q - zero_point),  q int8
 //

@@ -10,11 +10,7 @@ endif()
 
 add_library(bcnav_nn_kernels STATIC ${BCNAV_NN_KERNEL_SOURCES})
 target_link_libraries(bcnav_nn_kernels PUBLIC bcnav_nn_core)
-if(BCNAV_NN_X86)
-  target_compile_definitions(bcnav_nn_kernels PRIVATE BCNAV_NN_HAVE_X86_KERNELS=1)
-else()
-  target_compile_definitions(bcnav_nn_kernels PRIVATE BCNAV_NN_HAVE_X86_KERNELS=0)
-endif()
+target_compile_definitions(bcnav_nn_kernels PRIVATE BCNAV_NN_X86=$<BOOL:${BCNAV_NN_X86}>)
 # -ffp-contract=off: a*b+c is never fused behind our back, so every lane, tail and tile rounds
 # the same way (explicit fma intrinsics are still fused).
 target_compile_options(bcnav_nn_kernels PRIVATE -O3 -ffp-contract=off)

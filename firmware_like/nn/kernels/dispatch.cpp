@@ -1,11 +1,11 @@
 // Picks the fastest kernel table the CPU supports, once (best_isa() honours BCNAV_NN_ISA).
-// Without the x86 kernel files (BCNAV_NN_X86 off) the AVX2 / AVX-512 tables are the portable one.
+// Without the x86 kernel files (BCNAV_NN_X86 0) the AVX2 / AVX-512 tables are the portable one.
 #include "nn/cpu_features.hpp"
 #include "nn/kernels/float_kernels.hpp"
 
 namespace bcnav::fw::nn {
 
-#if !BCNAV_NN_HAVE_X86_KERNELS
+#if !BCNAV_NN_X86
 const FloatKernels& float_kernels_avx2() {
   return float_kernels_portable();
 }

@@ -1,11 +1,18 @@
-// Per-episode metrics on synthetic tracks whose answers are known by hand.
+// Per-episode metrics on synthetic tracks whose answers are known by hand, and the driving
+// policies' blocked-ahead test as the analysis applies it to recorded activations.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <span>
+#include <vector>
 
 #include "analysis/allocentric.hpp"
+#include "analysis/blocked_ahead.hpp"
 #include "analysis/metrics.hpp"
+#include "nav/clearance_policy.hpp"
+#include "nav/cnn_paper_policy.hpp"
 #include "support/synthetic_run.hpp"
 #include "world/world_loader.hpp"
 
@@ -46,6 +53,10 @@ TEST(Metrics, ContactsPer100mAndCollisionFree) {
   EXPECT_EQ(m.contacts, 0);
   EXPECT_TRUE(m.collision_free);
   EXPECT_EQ(m.contacts_per_100m, 0.0);
+  // No frames: the prediction measures are absent, not zero.
+  EXPECT_TRUE(std::isnan(m.cell0_mse));
+  EXPECT_EQ(m.blocked_ahead.frames, 0);
+  EXPECT_TRUE(std::isnan(m.blocked_ahead_rates.right));
   t.contacts.resize(3);
   m = compute_episode_metrics(t, w);
   EXPECT_EQ(m.contacts, 3);
@@ -152,10 +163,160 @@ TEST(Metrics, MseFrontMseAndTheMeanBaseline) {
   EXPECT_NEAR(m.per_cell_mse[0], 0.125, 1e-9);
   EXPECT_NEAR(m.per_cell_mse[4], 0.03125, 1e-9);
   EXPECT_NEAR(m.per_cell_mse[1], 0.0, 1e-12);
+  // Cell 0 alone: 0.5^2 in frame 1, 0 in frame 2.
+  EXPECT_NEAR(m.cell0_mse, 0.125, 1e-9);
   // Front cells 0, 1, 7 over 2 frames: only cell 0 of frame 1 errs.
   EXPECT_NEAR(m.front_mse, 0.25 / 6, 1e-9);
   // Mean baseline: cell 0 targets 0.5 and 0 -> variance 0.0625; other cells constant.
   EXPECT_NEAR(m.baseline_mean_mse, 0.0625 / 8, 1e-9);
+}
+
+TEST(BlockedAhead, RuleOfARunIsItsDrivingPolicyOnBoundaryCells) {
+  EXPECT_EQ(blocked_ahead_rule("clearance", "b8"), BlockedAheadRule::kClearance);
+  EXPECT_EQ(blocked_ahead_rule("paper", "b12"), BlockedAheadRule::kPaper);
+  EXPECT_EQ(blocked_ahead_rule("paper", "b24"), BlockedAheadRule::kPaper);
+  // The baselines do not drive by the prediction; grid cells are driven by the laser.
+  EXPECT_EQ(blocked_ahead_rule("laser", "b8"), BlockedAheadRule::kNone);
+  EXPECT_EQ(blocked_ahead_rule("blind", "b8"), BlockedAheadRule::kNone);
+  EXPECT_EQ(blocked_ahead_rule("clearance", "g24"), BlockedAheadRule::kNone);
+  EXPECT_EQ(blocked_ahead_rule("clearance", ""), BlockedAheadRule::kNone);
+  EXPECT_EQ(blocked_ahead_rule("", "b8"), BlockedAheadRule::kNone);
+  EXPECT_EQ(blocked_ahead_rule_name(BlockedAheadRule::kClearance), "clearance");
+  EXPECT_EQ(blocked_ahead_rule_name(BlockedAheadRule::kPaper), "paper");
+  EXPECT_EQ(blocked_ahead_rule_name(BlockedAheadRule::kNone), "");
+  EXPECT_FALSE(blocked_ahead(BlockedAheadRule::kNone, std::vector<float>(8, 1.0f)));
+}
+
+// The decision of a fresh policy on one frame: what the analysis' rule must reproduce.
+bool clearance_policy_blocked(const std::vector<float>& a) {
+  fw::nav::ClearancePolicy p;
+  p.step(a, 0.05);
+  return p.blocked();
+}
+bool paper_policy_blocked(const std::vector<float>& a) {
+  fw::nav::CnnPaperPolicy p;
+  p.step(a, 0.05);
+  return p.blocked();
+}
+
+TEST(BlockedAhead, ClearanceRuleIsACentreCellAtTheBlockActivation) {
+  const fw::nav::ClearancePolicyConfig config{};
+  const float on = static_cast<float>(config.block_activation) + 0.01f;
+  const float off = static_cast<float>(config.block_activation) - 0.01f;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  auto with = [](int d, int cell, float value) {
+    std::vector<float> a(static_cast<std::size_t>(d), 0.1f);
+    a[static_cast<std::size_t>(cell)] = value;
+    return a;
+  };
+  struct Case {
+    std::vector<float> a;
+    bool blocked;
+  };
+  const std::vector<Case> cases = {
+      {with(8, 0, on), true},
+      {with(8, 0, off), false},
+      {with(8, 1, 1.0f), false},  // 45 degrees: beside the path, not ahead (centre is +-20)
+      {with(8, 7, 1.0f), false},
+      {with(8, 0, 1.5f), true},   // clamped to 1
+      {with(12, 0, on), true},
+      {with(12, 1, 1.0f), false},  // 30 degrees
+      {with(24, 1, on), true},     // 15 degrees: a centre cell of b24
+      {with(24, 23, on), true},
+      {with(24, 2, 1.0f), false},  // 30 degrees
+      {with(8, 4, nan), true},     // a NaN anywhere reads as blocked
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    EXPECT_EQ(blocked_ahead(BlockedAheadRule::kClearance, cases[i].a), cases[i].blocked) << i;
+    EXPECT_EQ(clearance_policy_blocked(cases[i].a), cases[i].blocked) << "policy, case " << i;
+  }
+  EXPECT_TRUE(blocked_ahead(BlockedAheadRule::kClearance, std::span<const float>()));
+}
+
+TEST(BlockedAhead, PaperRuleIsTheFrontMeanAboveTheMeanOfAllCells) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  struct Case {
+    std::vector<float> a;
+    bool blocked;
+  };
+  const std::vector<Case> cases = {
+      {std::vector<float>(8, 1.0f), false},  // all saturated: the relative rule sees no wall
+      {{0.6f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f}, true},
+      {{0.5f, 0.5f, 0.9f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f}, false},  // cell 2 (90 deg) not front
+      {{0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.5f, 0.6f}, true},   // cell 7 (-45 deg) is
+      {{0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.1f, 0.4f}, true},
+      {{0.5f, 0.5f, 0.5f, 0.5f, nan, 0.5f, 0.5f, 0.5f}, true},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    EXPECT_EQ(blocked_ahead(BlockedAheadRule::kPaper, cases[i].a), cases[i].blocked) << i;
+    EXPECT_EQ(paper_policy_blocked(cases[i].a), cases[i].blocked) << "policy, case " << i;
+  }
+}
+
+TEST(BlockedAhead, CountsAndRatesOfKnownFrames) {
+  const fw::nav::ClearancePolicyConfig config{};
+  const float on = static_cast<float>(config.block_activation) + 0.05f;
+  // 4 truly blocked frames (cell 0 on), 6 open ones, and a frame without cells (skipped).
+  std::vector<FrameSample> frames;
+  for (int i = 0; i < 10; ++i) {
+    std::vector<float> target(8, 0.1f);
+    if (i < 4) target[0] = on;
+    frames.push_back(frame(target, target, 0));
+  }
+  frames.push_back(FrameSample{});
+  const auto rule = BlockedAheadRule::kClearance;
+
+  // Predictions equal to the targets: every decision right.
+  BlockedAheadCounts c = count_blocked_ahead(rule, frames);
+  EXPECT_EQ(c.frames, 10);
+  EXPECT_EQ(c.right, 10);
+  EXPECT_EQ(c.truly_blocked, 4);
+  BlockedAheadRates r = blocked_ahead_rates(c);
+  EXPECT_DOUBLE_EQ(r.right, 1.0);
+  EXPECT_DOUBLE_EQ(r.false_open, 0.0);
+  EXPECT_DOUBLE_EQ(r.false_blocked, 0.0);
+
+  // The prediction always open: every truly blocked frame is a false open.
+  for (FrameSample& f : frames) f.predicted.fill(0.0f);
+  c = count_blocked_ahead(rule, frames);
+  EXPECT_EQ(c.false_open, 4);
+  EXPECT_EQ(c.false_blocked, 0);
+  r = blocked_ahead_rates(c);
+  EXPECT_DOUBLE_EQ(r.right, 0.6);
+  EXPECT_DOUBLE_EQ(r.false_open, 1.0);
+  EXPECT_DOUBLE_EQ(r.false_blocked, 0.0);
+
+  // Always blocked: every truly open frame is a false block.
+  for (FrameSample& f : frames) f.predicted.fill(1.0f);
+  r = blocked_ahead_rates(count_blocked_ahead(rule, frames));
+  EXPECT_DOUBLE_EQ(r.right, 0.4);
+  EXPECT_DOUBLE_EQ(r.false_open, 0.0);
+  EXPECT_DOUBLE_EQ(r.false_blocked, 1.0);
+
+  // Through the episode metrics, with the rule in the options; none: nothing decided.
+  const sim::World w = sim::load_world_string(test::room_yaml(), "room.yaml", ".");
+  Track t;
+  t.cell_count = 8;
+  t.poses.push_back(at(0, 1, 1));
+  t.frames = frames;
+  for (FrameSample& f : t.frames) f.predicted.fill(0.0f);
+  MetricsOptions options;
+  options.blocked_ahead_rule = rule;
+  EpisodeMetrics m = compute_episode_metrics(t, w, options);
+  EXPECT_EQ(m.blocked_ahead_rule, "clearance");
+  EXPECT_EQ(m.blocked_ahead.frames, 10);
+  EXPECT_DOUBLE_EQ(m.blocked_ahead_rates.false_open, 1.0);
+  m = compute_episode_metrics(t, w);
+  EXPECT_EQ(m.blocked_ahead_rule, "");
+  EXPECT_EQ(m.blocked_ahead.frames, 0);
+  EXPECT_TRUE(std::isnan(m.blocked_ahead_rates.right));
+
+  // No truly blocked frame: the false-open rate has no denominator.
+  frames.resize(4);
+  for (FrameSample& f : frames) f.target.fill(0.1f);
+  r = blocked_ahead_rates(count_blocked_ahead(rule, frames));
+  EXPECT_TRUE(std::isnan(r.false_open));
+  EXPECT_DOUBLE_EQ(r.false_blocked, 1.0);
 }
 
 }  // namespace

@@ -54,6 +54,15 @@ GroupResult group(const std::string& variant, std::uint64_t seed, const std::str
   g.blocked_s = 12.5;
   g.blocked_fraction = -kInf;  // not a value the analysis makes: the rule is the same for all
   g.coverage = 0.0625;
+  g.cell0_mse = 0.03125;
+  g.blocked_ahead_rule = "clearance";
+  g.blocked_ahead = {40, 30, 8, 6, 4};
+  g.blocked_ahead_rates = {0.75, 0.75, kNaN};
+  g.laser_episodes = 2;
+  g.laser_coverage = 0.125;
+  g.coverage_vs_laser = 0.5;
+  g.laser_blocked_fraction = kNaN;
+  g.blocked_vs_laser = -0.25;
   return g;
 }
 
@@ -91,6 +100,10 @@ Results sample() {
   e.metrics.commanded_blocked_s = 28;
   e.metrics.coverage = {3, 120, 0.025};
   e.metrics.collision_free = false;
+  e.metrics.cell0_mse = 0.5;
+  e.metrics.blocked_ahead_rule = "paper";
+  e.metrics.blocked_ahead = {20, 15, 4, 4, 1};
+  e.metrics.blocked_ahead_rates = {0.75, 1.0, 1.0 / 16};
   e.damage = {"chunk 3: bad CRC"};
   r.episodes = {e};
   r.groups = {group("b8", 7, "test_maze")};
@@ -196,6 +209,24 @@ TEST_F(ResultsJson, RoundTripKeepsNaNAndInfinities) {
   EXPECT_FALSE(m.collision_free);
   EXPECT_EQ(back.episodes[0].damage, r.episodes[0].damage);
   EXPECT_DOUBLE_EQ(g.baseline_mean_mse, 1.0 / 3.0);
+  // The fields added later, both structs.
+  EXPECT_DOUBLE_EQ(g.cell0_mse, 0.03125);
+  EXPECT_EQ(g.blocked_ahead_rule, "clearance");
+  EXPECT_EQ(g.blocked_ahead.frames, 40);
+  EXPECT_EQ(g.blocked_ahead.right, 30);
+  EXPECT_EQ(g.blocked_ahead.truly_blocked, 8);
+  EXPECT_EQ(g.blocked_ahead.false_open, 6);
+  EXPECT_EQ(g.blocked_ahead.false_blocked, 4);
+  EXPECT_DOUBLE_EQ(g.blocked_ahead_rates.false_open, 0.75);
+  EXPECT_TRUE(std::isnan(g.blocked_ahead_rates.false_blocked));
+  EXPECT_EQ(g.laser_episodes, 2);
+  EXPECT_DOUBLE_EQ(g.coverage_vs_laser, 0.5);
+  EXPECT_TRUE(std::isnan(g.laser_blocked_fraction));
+  EXPECT_DOUBLE_EQ(g.blocked_vs_laser, -0.25);
+  EXPECT_DOUBLE_EQ(m.cell0_mse, 0.5);
+  EXPECT_EQ(m.blocked_ahead_rule, "paper");
+  EXPECT_EQ(m.blocked_ahead.false_blocked, 1);
+  EXPECT_DOUBLE_EQ(m.blocked_ahead_rates.false_blocked, 1.0 / 16);
   EXPECT_EQ(back.variants.at(0).world, "all");
   EXPECT_EQ(back.training[0].samples, 1ULL << 40);
   EXPECT_EQ(back.claims.at(0).verdict, "not reproduced");
@@ -231,6 +262,40 @@ TEST_F(ResultsJson, NullContactsPer100mOfAnOlderFileIsInfinity) {
   EXPECT_TRUE(std::isnan(back.variants[0].mse));
 }
 
+TEST_F(ResultsJson, OlderFileWithoutTheNavigationFieldsReadsThemAsAbsent) {
+  // A results.json written before cell 0, blocked-ahead and against-the-laser measures.
+  const std::string path = write_edited([](json& j) {
+    for (const char* list : {"groups", "variants", "episodes"}) {
+      for (json& o : j[list]) {
+        for (auto it = o.begin(); it != o.end();) {
+          const std::string k = it.key();
+          const bool added = k == "cell0_mse" || k.rfind("blocked_ahead", 0) == 0 ||
+                             k.find("laser") != std::string::npos;
+          it = added ? o.erase(it) : std::next(it);
+        }
+      }
+    }
+  });
+  ASSERT_EQ(slurp(path).find("cell0_mse"), std::string::npos);
+  ASSERT_EQ(slurp(path).find("blocked_ahead"), std::string::npos);
+  const Results back = read_results(path);
+  const GroupResult& g = back.variants.at(0);
+  EXPECT_TRUE(std::isnan(g.cell0_mse));
+  EXPECT_EQ(g.blocked_ahead_rule, "");
+  EXPECT_EQ(g.blocked_ahead.frames, 0);
+  EXPECT_TRUE(std::isnan(g.blocked_ahead_rates.right));
+  EXPECT_TRUE(std::isnan(g.blocked_ahead_rates.false_open));
+  EXPECT_EQ(g.laser_episodes, 0);
+  EXPECT_TRUE(std::isnan(g.coverage_vs_laser));
+  EXPECT_TRUE(std::isnan(g.blocked_vs_laser));
+  const EpisodeMetrics& m = back.episodes.at(0).metrics;
+  EXPECT_TRUE(std::isnan(m.cell0_mse));
+  EXPECT_EQ(m.blocked_ahead.right, 0);
+  // The fields that were always there still read.
+  EXPECT_DOUBLE_EQ(g.coverage, 0.0625);
+  EXPECT_DOUBLE_EQ(back.groups.at(0).mse, 0.125);
+}
+
 TEST_F(ResultsJson, MalformedFileNamesTheFileAndWhatIsWrong) {
   expect_refused((dir_ / "missing.json").string(), "cannot open");
   const std::string not_json = (dir_ / "not_json.json").string();
@@ -241,6 +306,11 @@ TEST_F(ResultsJson, MalformedFileNamesTheFileAndWhatIsWrong) {
                  "groups[0].mse: missing");
   expect_refused(write_edited([](json& j) { j["groups"][0]["mse"] = "much"; }),
                  "groups[0].mse: expected a number");
+  // A field added later may be absent, but not wrong.
+  expect_refused(write_edited([](json& j) { j["variants"][0]["coverage_vs_laser"] = "most"; }),
+                 "variants[0].coverage_vs_laser: expected a number");
+  expect_refused(write_edited([](json& j) { j["episodes"][0]["blocked_ahead_frames"] = "many"; }),
+                 "episodes[0].blocked_ahead_frames: ");
   // null is a double's NaN, never an integer's value.
   expect_refused(write_edited([](json& j) { j["variants"][0]["contacts"] = nullptr; }),
                  "variants[0].contacts: [json.exception.type_error");

@@ -102,7 +102,7 @@ TEST(Model, RefusesToCopyWeightsFromAnotherArchitecture) {
   auto b = nn::make_model(nn::Shape::kSmall, 12, no);
   EXPECT_FALSE(a->copy_weights_from(*b));
   EXPECT_THROW(nn::make_model(nn::Shape::kPaper, 9, no), std::invalid_argument);
-  EXPECT_EQ(nn::describe(b->arch()), "small_arch(12)");
+  EXPECT_EQ(b->describe(), "small_arch(12)");
 }
 
 }  // namespace

@@ -175,3 +175,45 @@ TEST(ExperimentPlan, CriticalPathIsTheLongestChainWaitingForARun) {
   EXPECT_DOUBLE_EQ(path[18], 15 * 4.0 + 5.0);  // b12's first training run
   EXPECT_DOUBLE_EQ(path.back(), 5.0);          // a baseline
 }
+
+// The learner presets: `paper` adds nothing (the paper's network and camera); `replay` gives
+// every run of a variant the ConvNet and the 64 px camera, the training runs the replay
+// buffer with its file, and --learner-args override the preset's options of the same name.
+TEST(ExperimentPlan, LearnerPresetsAndOverrides) {
+  ex::Config c = smoke();
+  c.learner = "paper";
+  for (const auto& r : ex::plan_runs(c, [](const std::string&) { return 2; })) {
+    EXPECT_FALSE(has_flag(r.controller_args, "--net"));
+    EXPECT_FALSE(has_flag(r.sim_args, "--camera-width"));
+    EXPECT_TRUE(has(r.controller_args, "--sampling", "ray"));
+  }
+  c.learner = "replay";
+  c.sampling = "sector-min";
+  c.learner_args = {"--updates", "3", "--net-input", "96", "--lr", "0.002"};
+  const auto runs = ex::plan_runs(c, [](const std::string&) { return 2; });
+  int train = 0, test = 0;
+  for (const auto& r : runs) {
+    EXPECT_TRUE(has(r.controller_args, "--net", "conv")) << r.entry.id;
+    EXPECT_TRUE(has(r.controller_args, "--net-input", "96")) << r.entry.id;
+    EXPECT_TRUE(has(r.controller_args, "--sampling", "sector-min")) << r.entry.id;
+    EXPECT_TRUE(has(r.sim_args, "--camera-width", "96")) << r.entry.id;
+    EXPECT_TRUE(has(r.sim_args, "--camera-height", "96")) << r.entry.id;
+    EXPECT_EQ(std::count(r.controller_args.begin(), r.controller_args.end(), "--net-input"), 1);
+    if (r.entry.phase == "train") {
+      ++train;
+      EXPECT_TRUE(has(r.controller_args, "--updates", "3"));
+      EXPECT_EQ(std::count(r.controller_args.begin(), r.controller_args.end(), "--updates"), 1);
+      EXPECT_TRUE(has(r.controller_args, "--lr", "0.002"));
+      EXPECT_TRUE(has(r.controller_args, "--replay", "2000"));
+      EXPECT_TRUE(has(r.controller_args, "--replay-file",
+                      r.entry.variant + "/seed1/replay.bin"));
+    } else {
+      ++test;
+      EXPECT_FALSE(has_flag(r.controller_args, "--replay")) << r.entry.id;
+      EXPECT_FALSE(has_flag(r.controller_args, "--updates")) << r.entry.id;
+    }
+  }
+  EXPECT_EQ(train, 15);
+  EXPECT_EQ(test, 9);
+  EXPECT_THROW(ex::learner_preset("magic"), std::invalid_argument);
+}

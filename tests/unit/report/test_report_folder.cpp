@@ -151,6 +151,12 @@ TEST_F(ReportFolder, WritesPngFiguresAndAPageThatReferencesThem) {
   EXPECT_EQ(results["variants"][1]["variant"], "g24");
   EXPECT_NE(slurp(dir_ / "results.md").find("| b8 |"), std::string::npos);
   EXPECT_NE(html.find("Per variant, seed and test world"), std::string::npos);
+  // The navigation columns, in the page's table.
+  for (const char* column : {"<th>cell 0 MSE</th>", "<th>blocked ahead right</th>",
+                             "<th>false-open</th>", "<th>false-blocked</th>",
+                             "<th>coverage / laser</th>", "<th>blocked - laser (points)</th>"}) {
+    EXPECT_NE(html.find(column), std::string::npos) << column;
+  }
   bool noted = false;
   for (const auto& n : out.notes)
     noted = noted || n.find("results.json or results.md was missing") != std::string::npos;
@@ -164,6 +170,17 @@ TEST_F(ReportFolder, ExistingResultsAreTheSourceOfThePagesNumbers) {
   results["variants"][0]["mse"] = 0.4321;
   results["variants"][0]["contacts"] = 2;
   results["variants"][0]["contacts_per_100m"] = "inf";  // as written for +inf
+  results["variants"][0]["cell0_mse"] = 0.0123;
+  results["variants"][0]["blocked_ahead_frames"] = 40;
+  results["variants"][0]["blocked_ahead_right_fraction"] = 0.875;
+  results["variants"][0]["blocked_ahead_false_open_rate"] = 0.0625;
+  results["variants"][0]["coverage_vs_laser"] = 0.4567;
+  results["variants"][0]["blocked_vs_laser"] = 0.345;
+  // g24's written before these measures existed: it still reads, and shows them absent.
+  for (const char* k : {"cell0_mse", "blocked_ahead_frames", "blocked_ahead_right_fraction",
+                        "coverage_vs_laser", "blocked_vs_laser"}) {
+    results["variants"][1].erase(k);
+  }
   const std::string edited = results.dump(2);
   std::ofstream(dir_ / "results.json", std::ios::trunc) << edited;
   const std::string md = slurp(dir_ / "results.md");
@@ -171,6 +188,15 @@ TEST_F(ReportFolder, ExistingResultsAreTheSourceOfThePagesNumbers) {
   const std::string html = slurp(out.html_path);
   EXPECT_NE(html.find("<td>0.4321</td>"), std::string::npos);
   EXPECT_NE(html.find("inf (no distance)"), std::string::npos);
+  for (const char* cell : {"<td>0.0123</td>", "<td>87.5%</td>", "<td>6.2%</td>", "<td>0.46</td>",
+                           "<td>+34.5</td>"}) {
+    EXPECT_NE(html.find(cell), std::string::npos) << cell;
+  }
+  // The g24 row: its absent measures as "-", the rest as before.
+  const std::size_t g24 = html.find("<td>g24</td>");
+  ASSERT_NE(g24, std::string::npos);
+  const std::string g24_row = html.substr(g24, html.find("</tr>", g24) - g24);
+  EXPECT_NE(g24_row.find("<td>-</td>"), std::string::npos) << g24_row;
   EXPECT_EQ(slurp(dir_ / "results.json"), edited);
   EXPECT_EQ(slurp(dir_ / "results.md"), md);
   EXPECT_TRUE(fs::exists(dir_ / "report" / "variants.png"));

@@ -1,13 +1,15 @@
 # bcnav-bench: `bcnav-bench nn` times the CNN (firmware_like/nn) - float and int8 forward, one
-# training step, the int8 refresh - against the machine's measured FMA peak and memory
-# bandwidth. A benchmark, not a test: it prints figures and never fails on speed.
-# docs/benchmarks.md explains how to run it and what every figure means.
+# training step, the int8 refresh - and the ConvNet (forward, train_batch at several B) against
+# the machine's measured FMA peak and memory bandwidth. A benchmark, not a test: it prints
+# figures and never fails on speed. docs/benchmarks.md explains how to run it and what every
+# figure means.
 #
 # Our part links bcnav_nn and the standard library only (no OpenCV, no torch). The peers - the
-# same network in OpenCV dnn and libtorch - are separate programs, built only with
+# same networks in OpenCV dnn and libtorch - are separate programs, built only with
 # -DBCNAV_PEERS=ON (after tools/setup.sh --peers), that bcnav-bench nn runs as child processes
 # so each libtorch run can get its own BLAS (LD_LIBRARY_PATH) and malloc (LD_PRELOAD).
-add_executable(bcnav-bench main.cpp machine.cpp nn_bench.cpp report.cpp peers.cpp)
+add_executable(bcnav-bench main.cpp machine.cpp nn_bench.cpp conv_bench.cpp report.cpp
+               conv_report.cpp peers.cpp)
 target_link_libraries(bcnav-bench PRIVATE bcnav_nn CLI11::CLI11 Threads::Threads)
 bcnav_project_target(bcnav-bench)
 
@@ -40,11 +42,17 @@ if(BCNAV_PEERS)
   target_link_libraries(bcnav-bench-peer-torch PRIVATE ${TORCH_LIBRARIES})
   bcnav_project_target(bcnav-bench-peer-torch)
 
+  add_executable(bcnav-bench-peer-torch-conv peer_torch_conv.cpp)
+  target_link_libraries(bcnav-bench-peer-torch-conv PRIVATE ${TORCH_LIBRARIES})
+  bcnav_project_target(bcnav-bench-peer-torch-conv)
+
   target_compile_definitions(bcnav-bench PRIVATE
     BCNAV_PEERS_BUILT=1
     BCNAV_PEER_OPENCV_EXE="$<TARGET_FILE:bcnav-bench-peer-opencv>"
     BCNAV_PEER_TORCH_EXE="$<TARGET_FILE:bcnav-bench-peer-torch>"
+    BCNAV_PEER_TORCH_CONV_EXE="$<TARGET_FILE:bcnav-bench-peer-torch-conv>"
     BCNAV_PEER_LIBDIR="${bcnav_peer_libdir}"
     BCNAV_PEER_JEMALLOC="${BCNAV_PEER_JEMALLOC}")
-  add_dependencies(bcnav-bench bcnav-bench-peer-opencv bcnav-bench-peer-torch)
+  add_dependencies(bcnav-bench bcnav-bench-peer-opencv bcnav-bench-peer-torch
+                   bcnav-bench-peer-torch-conv)
 endif()

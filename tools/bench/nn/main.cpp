@@ -1,9 +1,10 @@
 // bcnav-bench: benchmark programs of bcnav. Subcommand `nn`: the CNN (firmware_like/nn) -
 // float forward, int8 forward, one training step and the int8 refresh of paper_arch(8),
-// authors_arch(8) (and small_arch(8)) at 1 and 2 threads, against the machine's measured peak
-// and memory bandwidth, and (built with -DBCNAV_PEERS=ON) against the same network in OpenCV dnn
-// and libtorch. A benchmark, not a test: it prints figures and never fails on speed.
-// docs/benchmarks.md explains every figure.
+// authors_arch(8) (and small_arch(8)) at 1 and 2 threads, and the ConvNet (conv_arch(8):
+// forward, int8 forward, train_batch at several minibatch sizes), against the machine's
+// measured peak and memory bandwidth, and (built with -DBCNAV_PEERS=ON) against the same
+// networks in OpenCV dnn and libtorch. A benchmark, not a test: it prints figures and never fails
+// on speed. docs/benchmarks.md explains every figure.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "conv_bench.hpp"
+#include "conv_report.hpp"
 #include "machine.hpp"
 #include "nn/cpu_features.hpp"
 #include "nn_bench.hpp"
@@ -29,8 +32,34 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
+std::vector<int> int_list(const std::string& s) {
+  std::vector<int> out;
+  for (const auto& t : split_list(s)) out.push_back(std::stoi(t));
+  return out;
+}
+
+// "" when every item of a comma list is an integer in [lo, hi], else what is wrong.
+std::string check_int_list(const std::string& s, int lo, int hi, const char* what) {
+  if (split_list(s).empty()) return std::string(what) + ": empty list";
+  for (const auto& t : split_list(s)) {
+    try {
+      std::size_t used = 0;
+      const int v = std::stoi(t, &used);
+      if (used != t.size()) return std::string(what) + ": not a number: " + t;
+      if (v < lo || v > hi)
+        return std::string(what) + " must be " + std::to_string(lo) + " to " + std::to_string(hi) +
+               ", not " + t;
+    } catch (...) {
+      return std::string(what) + ": not a number: " + t;
+    }
+  }
+  return std::string();
+}
+
+constexpr const char* kConvConfig = "conv";  // the ConvNet, conv_arch(8)
+
 struct NnOptions {
-  std::string config = "paper,authors";
+  std::string config = "paper,authors,conv";
   std::string threads = "1,2";
   int reps = 30;
   int warmup = 3;
@@ -39,6 +68,8 @@ struct NnOptions {
   std::string peers = "on";  // on | off | only
   int peer_reps = 10;
   std::string torch_variants = "all";
+  std::string batches = "1,8,32";
+  std::string conv_torch_variants = "torch-refblas,torch-openblas-glibc-nommap";
   bool quick_machine = false;
 };
 
@@ -55,15 +86,19 @@ int run_nn(const NnOptions& o) {
   r.peers_built = peers_built();
 
   std::vector<std::string> configs;
+  bool conv = false;
   for (const auto& c : split_list(o.config)) {
     if (c == "all") {
       for (const char* k : kConfigs) configs.emplace_back(k);
+      conv = true;
+    } else if (c == kConvConfig) {
+      conv = true;
     } else {
       configs.push_back(c);
     }
   }
-  std::vector<int> threads;
-  for (const auto& t : split_list(o.threads)) threads.push_back(std::stoi(t));
+  const std::vector<int> threads = int_list(o.threads);
+  const std::vector<int> batches = int_list(o.batches);
 
   std::fprintf(stderr, "bcnav-bench nn: measuring the machine ...\n");
   r.machine = measure_machine(o.quick_machine || o.reps <= 1);
@@ -84,18 +119,54 @@ int run_nn(const NnOptions& o) {
         }
       }
     }
-    print_runs(stdout, r);
+    if (!r.runs.empty()) print_runs(stdout, r);
     std::fflush(stdout);
+    if (conv) {
+      // The ConvNet is single-threaded: one run, whatever --threads says.
+      std::fprintf(stderr, "bcnav-bench nn: conv ...\n");
+      ConvBenchOptions co;
+      co.batches = batches;
+      co.warmup = o.warmup;
+      co.reps = o.reps;
+      try {
+        r.conv_runs.push_back(run_convnet(co));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bcnav-bench nn: conv failed: %s\n", e.what());
+      }
+      print_conv_runs(stdout, r);
+      std::fflush(stdout);
+    }
   }
 
-  if (o.peers != "off" && r.peers_built) {
+  if (o.peers != "off" && r.peers_built && !configs.empty()) {
     PeerOptions po;
     po.reps = o.peer_reps;
     po.warmup = o.warmup < 2 ? o.warmup : 2;
     po.torch_variants = o.torch_variants;
     r.peers = run_peers(po);
   }
-  if (o.peers != "off") print_peers(stdout, r);
+  if (o.peers != "off" && !configs.empty()) print_peers(stdout, r);
+  if (o.peers != "off" && r.peers_built && conv) {
+    ConvPeerOptions cp;
+    cp.reps = o.peer_reps;
+    cp.warmup = o.warmup < 2 ? o.warmup : 2;
+    cp.batches = batches;
+    cp.threads = threads;
+    cp.torch_variants = o.conv_torch_variants;
+    ConvBenchOptions adjacent;  // ours again, with the peer's repetitions
+    adjacent.batches = batches;
+    adjacent.warmup = cp.warmup;
+    adjacent.reps = cp.reps;
+    adjacent.int8_and_kernels = false;
+    cp.before_each = [&](PeerRun& p) {
+      std::fprintf(stderr, "bcnav-bench nn: conv (next to the peer) ...\n");
+      const ConvRun ours = run_convnet(adjacent);
+      p.ours_forward = ours.forward;
+      p.ours_train = ours.train;
+    };
+    r.conv_peers = run_conv_peers(cp);
+    print_conv_peers(stdout, r);
+  }
 
   if (!o.json.empty()) {
     if (write_json(o.json, r)) {
@@ -115,27 +186,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   NnOptions o;
   auto* nn = app.add_subcommand(
-      "nn", "the CNN: forward, int8 forward, training step, int8 refresh; peers");
-  nn->add_option("--config", o.config, "paper|authors|small|all, or a comma list")
+      "nn", "the CNN and the ConvNet: forward, int8 forward, training, int8 refresh; peers");
+  nn->add_option("--config", o.config, "paper|authors|small|conv|all, or a comma list")
       ->capture_default_str()
       ->check([](const std::string& s) -> std::string {
         for (const auto& c : split_list(s))
-          if (c != "paper" && c != "authors" && c != "small" && c != "all")
+          if (c != "paper" && c != "authors" && c != "small" && c != kConvConfig && c != "all")
             return "unknown config " + c;
         return std::string();
       });
   nn->add_option("--threads", o.threads, "thread counts, comma list (NetworkOptions::threads)")
       ->capture_default_str()
-      ->check([](const std::string& s) -> std::string {
-        for (const auto& t : split_list(s)) {
-          try {
-            if (std::stoi(t) < 1) return "threads must be >= 1";
-          } catch (...) {
-            return "not a number: " + t;
-          }
-        }
-        return std::string();
-      });
+      ->check([](const std::string& s) { return check_int_list(s, 1, 64, "threads"); });
+  nn->add_option("--batches", o.batches, "conv: minibatch sizes B of train_batch, comma list")
+      ->capture_default_str()
+      ->check([](const std::string& s) { return check_int_list(s, 1, 256, "batch"); });
   nn->add_option("--reps", o.reps, "timed repetitions per operation (the median is reported)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
@@ -154,6 +219,9 @@ int main(int argc, char** argv) {
   std::string variants_help = "libtorch variants: all, or a comma list of";
   for (const auto& v : bcnav::bench::torch_variants()) variants_help += " " + v.name;
   nn->add_option("--torch-variants", o.torch_variants, variants_help)->capture_default_str();
+  nn->add_option("--conv-torch-variants", o.conv_torch_variants,
+                 "the libtorch variants of the conv peer (same names), comma list or all")
+      ->capture_default_str();
   nn->add_flag("--quick-machine", o.quick_machine, "shorter peak/bandwidth measurement");
   CLI11_PARSE(app, argc, argv);
   if (nn->parsed()) return run_nn(o);

@@ -1,5 +1,6 @@
-// Shared by the peer programs (bcnav-bench-peer-opencv, bcnav-bench-peer-torch): the network's
-// shapes, timing, and the line protocol bcnav-bench nn reads from them.
+// Shared by the peer programs (bcnav-bench-peer-opencv, bcnav-bench-peer-torch,
+// bcnav-bench-peer-torch-conv): the paper network's shapes, timing, command-line arguments,
+// and the line protocol bcnav-bench nn reads from them.
 //
 // A peer prints, besides free text, lines of the form
 //   bcnav-peer <key> <value...>
@@ -64,6 +65,24 @@ inline std::string mapped_library(const std::string& needle) {
 inline int arg_int(int argc, char** argv, const std::string& name, int fallback) {
   for (int i = 1; i + 1 < argc; ++i)
     if (argv[i] == name) return std::atoi(argv[i + 1]);
+  return fallback;
+}
+
+// "--name a,b,c" from the command line as integers, or `fallback`.
+inline std::vector<int> arg_ints(int argc, char** argv, const std::string& name,
+                                 std::vector<int> fallback) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (argv[i] != name) continue;
+    std::vector<int> v;
+    const std::string s = argv[i + 1];
+    std::size_t at = 0;
+    while (at < s.size()) {
+      const std::size_t comma = std::min(s.find(',', at), s.size());
+      if (comma > at) v.push_back(std::atoi(s.substr(at, comma - at).c_str()));
+      at = comma + 1;
+    }
+    return v;
+  }
   return fallback;
 }
 

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "nn/convnet/convnet_arch.hpp"
+
 namespace bcnav::bench {
 namespace {
 
@@ -13,12 +15,14 @@ namespace {
 constexpr bool kBuilt = true;
 const char* const kOpencvExe = BCNAV_PEER_OPENCV_EXE;
 const char* const kTorchExe = BCNAV_PEER_TORCH_EXE;
+const char* const kTorchConvExe = BCNAV_PEER_TORCH_CONV_EXE;
 const char* const kLibDir = BCNAV_PEER_LIBDIR;      // e.g. /usr/lib/x86_64-linux-gnu
 const char* const kJemalloc = BCNAV_PEER_JEMALLOC;  // libjemalloc.so.2, or "" if not found
 #else
 constexpr bool kBuilt = false;
 const char* const kOpencvExe = "";
 const char* const kTorchExe = "";
+const char* const kTorchConvExe = "";
 const char* const kLibDir = "";
 const char* const kJemalloc = "";
 #endif
@@ -46,10 +50,12 @@ struct Variant {
   std::string missing;           // non-empty: what is not installed for this variant
 };
 
-// One thread everywhere: libtorch calls at::set_num_threads(1) itself, but OpenBLAS (pthread
-// build) and OpenMP take their thread count from the environment.
-const std::vector<std::string> kOneThread = {"OMP_NUM_THREADS=1", "OPENBLAS_NUM_THREADS=1",
-                                             "MKL_NUM_THREADS=1"};
+// The thread count everywhere: libtorch calls at::set_num_threads itself, but OpenBLAS
+// (pthread build) and OpenMP take their thread count from the environment.
+std::vector<std::string> thread_env(int threads) {
+  const std::string n = std::to_string(threads);
+  return {"OMP_NUM_THREADS=" + n, "OPENBLAS_NUM_THREADS=" + n, "MKL_NUM_THREADS=" + n};
+}
 
 std::vector<Variant> variants() {
   const std::string lib = kLibDir;
@@ -109,15 +115,17 @@ Timing parse_timing(std::istringstream& in, int reps) {
 // parses its "bcnav-peer" lines.
 PeerRun run_child(const std::string& name, const std::string& description, const std::string& exe,
                   const std::vector<std::string>& env, const std::string& args, int reps,
-                  int train_reps) {
+                  int train_reps, int threads = 1) {
   PeerRun r;
   r.name = name;
   r.description = description;
+  r.threads = threads;
   std::string cmd = "env -u LD_PRELOAD -u MALLOC_CONF -u GLIBC_TUNABLES";
   std::string shown;
-  for (const auto& e : kOneThread) shown += e + " ";
+  const std::vector<std::string> thread_vars = thread_env(threads);
+  for (const auto& e : thread_vars) shown += e + " ";
   for (const auto& e : env) shown += e + " ";
-  for (const auto& e : kOneThread) cmd += " " + quote(e);
+  for (const auto& e : thread_vars) cmd += " " + quote(e);
   for (const auto& e : env) cmd += " " + quote(e);
   cmd += " " + quote(exe) + " " + args + " 2>&1";
   r.command = shown + exe + " " + args;
@@ -148,6 +156,9 @@ PeerRun run_child(const std::string& name, const std::string& description, const
       r.forward = parse_timing(values, reps);
     else if (key == "train_ms")
       r.train_step = parse_timing(values, train_reps);
+    else if (key.rfind("train_ms_b", 0) == 0)
+      r.train_batches.push_back(
+          BatchTiming{std::atoi(key.c_str() + 10), parse_timing(values, train_reps)});
     else if (key == "framework")
       r.framework = rest;
     else if (key == "blas")
@@ -161,6 +172,16 @@ PeerRun run_child(const std::string& name, const std::string& description, const
   if (!r.ok)
     r.error = "exit status " + std::to_string(status) + (other.empty() ? "" : ": " + other);
   return r;
+}
+
+bool selected(const std::string& list, const std::string& name) {
+  return list == "all" || ("," + list + ",").find("," + name + ",") != std::string::npos;
+}
+
+std::string join(const std::vector<int>& v) {
+  std::string s;
+  for (const int x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
+  return s;
 }
 
 }  // namespace
@@ -187,9 +208,7 @@ std::vector<PeerRun> run_peers(const PeerOptions& o) {
                             peer_exe(kOpencvExe), {}, args, o.reps, 0));
   }
   for (const auto& v : variants()) {
-    if (o.torch_variants != "all" &&
-        ("," + o.torch_variants + ",").find("," + v.id.name + ",") == std::string::npos)
-      continue;
+    if (!selected(o.torch_variants, v.id.name)) continue;
     if (!v.missing.empty()) {
       PeerRun r;
       r.name = v.id.name;
@@ -201,6 +220,42 @@ std::vector<PeerRun> run_peers(const PeerOptions& o) {
     std::fprintf(stderr, "bcnav-bench nn: peer %s ...\n", v.id.name.c_str());
     out.push_back(
         run_child(v.id.name, v.id.description, peer_exe(kTorchExe), v.env, args, o.reps, o.reps));
+  }
+  return out;
+}
+
+std::vector<PeerRun> run_conv_peers(const ConvPeerOptions& o) {
+  std::vector<PeerRun> out;
+  if (!kBuilt) return out;
+  const fw::nn::ConvNetArch a = fw::nn::conv_arch(8);
+  std::vector<int> channels;
+  for (int l = 0; l < a.layers; ++l) channels.push_back(a.channels[l]);
+  const std::string args = "--warmup " + std::to_string(o.warmup) + " --reps " +
+                           std::to_string(o.reps) + " --in " + std::to_string(a.in) +
+                           " --channels " + join(channels) + " --head " + std::to_string(a.head) +
+                           " --out " + std::to_string(a.out) + " --batches " + join(o.batches);
+  for (const auto& v : variants()) {
+    if (!selected(o.torch_variants, v.id.name)) continue;
+    for (const int t : o.threads) {
+      if (!v.missing.empty()) {
+        PeerRun r;
+        r.name = v.id.name;
+        r.description = v.id.description;
+        r.threads = t;
+        r.error = "not installed: " + v.missing + " (tools/setup.sh --peers)";
+        out.push_back(r);
+        continue;
+      }
+      PeerRun ours;
+      if (o.before_each) o.before_each(ours);
+      std::fprintf(stderr, "bcnav-bench nn: conv peer %s, %d thread(s) ...\n", v.id.name.c_str(),
+                   t);
+      PeerRun r = run_child(v.id.name, v.id.description, peer_exe(kTorchConvExe), v.env,
+                            args + " --threads " + std::to_string(t), o.reps, o.reps, t);
+      r.ours_forward = ours.ours_forward;
+      r.ours_train = ours.ours_train;
+      out.push_back(r);
+    }
   }
   return out;
 }

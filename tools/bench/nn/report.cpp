@@ -3,8 +3,18 @@
 #include <cmath>
 #include <string>
 
+#include "conv_report.hpp"
+#include "report_format.hpp"
+
 namespace bcnav::bench {
 namespace {
+
+using fmt::blas_kind;
+using fmt::fixed;
+using fmt::json_str;
+using fmt::json_timing;
+using fmt::pct;
+using fmt::ratio;
 
 const Peak* fp32_peak(const MachineInfo& m, const std::string& isa) {
   if (isa == "avx512" && m.avx512.available) return &m.avx512;
@@ -18,23 +28,6 @@ const Peak* int8_peak(const MachineInfo& m, const std::string& isa) {
 }
 double bandwidth(const MachineInfo& m, int threads) {
   return threads >= 2 ? m.read_gbs_2t : m.read_gbs_1t;
-}
-
-std::string pct(double x) {
-  if (!(x > 0) || !std::isfinite(x)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f%%", 100 * x);
-  return b;
-}
-std::string fixed(double x, int digits) {
-  if (!std::isfinite(x)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", digits, x);
-  return b;
-}
-std::string ratio(const Timing& slow, const Timing& fast) {
-  if (!slow.measured || !fast.measured || fast.median_ms <= 0) return "-";
-  return fixed(slow.median_ms / fast.median_ms, 2) + "x";
 }
 
 struct Row {
@@ -63,45 +56,11 @@ void print_row(std::FILE* out, const Row& row, int threads, double bw_gbs, bool 
                (fixed(floor_ms, 3) + (floor_in_cache ? "*" : "")).c_str());
 }
 
-void json_timing(std::FILE* f, const char* key, const Timing& t, bool comma) {
-  if (!t.measured) {
-    std::fprintf(f, "\"%s\": null%s", key, comma ? ", " : "");
-    return;
-  }
-  std::fprintf(f,
-               "\"%s\": {\"median_ms\": %.6f, \"min_ms\": %.6f, \"max_ms\": %.6f, \"reps\": %d}%s",
-               key, t.median_ms, t.min_ms, t.max_ms, t.reps, comma ? ", " : "");
-}
-
-std::string json_str(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (c == '\n') {
-      o += "\\n";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      o += ' ';
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
-}
-
 void json_peak(std::FILE* f, const char* key, const Peak& p) {
   std::fprintf(f,
                "    \"%s\": {\"available\": %s, \"gflops\": %.3f, \"per_cycle\": %.3f, "
                "\"nominal_per_cycle\": %.1f},\n",
                key, p.available ? "true" : "false", p.gflops, p.per_cycle, p.nominal_per_cycle);
-}
-
-// "openblas", "reference" or the path, from the libblas.so.3 a peer really mapped.
-std::string blas_kind(const std::string& path) {
-  if (path.find("openblas") != std::string::npos) return "OpenBLAS";
-  if (path.find("/blas/") != std::string::npos) return "reference BLAS";
-  return path;
 }
 
 const NetRun* find_run(const BenchResults& r, const std::string& config, int threads) {
@@ -320,7 +279,9 @@ bool write_json(const std::string& path, const BenchResults& r) {
     json_timing(f, "train_step", p.train_step, false);
     std::fprintf(f, "}");
   }
-  std::fprintf(f, "\n  ]\n}\n");
+  std::fprintf(f, "\n  ],\n");
+  json_conv(f, r);
+  std::fprintf(f, "}\n");
   return std::fclose(f) == 0;
 }
 

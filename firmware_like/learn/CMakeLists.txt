@@ -1,0 +1,8 @@
+# bcnav_learn: what the online learner trains from - the replay buffer (in memory and on disk)
+# and the data augmentation. Standard library only; nn/rng.hpp (header-only) for randomness.
+add_library(bcnav_learn STATIC augment.cpp replay_buffer.cpp)
+target_include_directories(bcnav_learn PUBLIC ${PROJECT_SOURCE_DIR}/firmware_like)
+bcnav_project_target(bcnav_learn)
+# The augmentation's per-pixel loops are plain C++ meant to vectorise (as in bcnav_nn); no FMA
+# contraction, so a seed gives the same bytes on processors with and without FMA.
+set_source_files_properties(augment.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off")

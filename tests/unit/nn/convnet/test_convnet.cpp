@@ -1,0 +1,215 @@
+// The ConvNet as a whole: its minibatch gradient (through batch norm, both dense layers and
+// every convolution) against finite differences of its own loss, learning a task with a known
+// answer, determinism, the weight hand-over, int8 against float, and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "convnet_test_util.hpp"
+
+namespace bcnav::fw::nn {
+namespace {
+
+using test::tiny_arch;
+
+ConvNetOptions sgd_unit_step(Isa isa) {
+  // Plain SGD, learning rate 1, no momentum: one update subtracts exactly the gradient.
+  ConvNetOptions o;
+  o.isa = isa;
+  o.batch = 4;
+  o.optimizer.kind = OptimizerKind::kSgdNesterov;
+  o.optimizer.learning_rate = 1.0f;
+  o.optimizer.momentum = 0.0f;
+  return o;
+}
+
+// The gradient of the batch's mean MSE (what train_batch reports, before its update, with the
+// batch's own normalization statistics), parameter by parameter.
+void check_gradient(Isa isa) {
+  const ConvNetArch a = tiny_arch();
+  ConvNet net(a, sgd_unit_step(isa));
+  std::mt19937 gen(3);
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> target;
+  test::batch_of(a.in, 4, gen, rgb, target);
+  for (float& t : target) t = 0.2f + 0.6f * t;
+  const std::vector<float> p0(net.params().begin(), net.params().end());
+
+  net.train_batch(rgb, target, 4);
+  std::vector<float> grad(p0.size());
+  for (std::size_t i = 0; i < p0.size(); ++i) grad[i] = p0[i] - net.params()[i];
+
+  auto loss_at = [&](const std::vector<float>& p) {
+    std::copy(p.begin(), p.end(), net.params().begin());
+    return double(net.train_batch(rgb, target, 4));
+  };
+  const ConvNetLayout L = ConvNetLayout::of(a);
+  std::vector<std::size_t> probe;
+  for (int l = 0; l < a.layers; ++l) {
+    probe.push_back(L.conv_w[l].at + 5);
+    probe.push_back(L.conv_w[l].at + L.conv_w[l].n - 3);
+    probe.push_back(L.bn_gamma[l].at + 2);
+    probe.push_back(L.bn_beta[l].at + 7);
+  }
+  probe.push_back(L.head_w.at + 11);
+  probe.push_back(L.head_b.at + 1);
+  probe.push_back(L.out_w.at + 4);
+  probe.push_back(L.out_b.at + 2);
+  // Small enough that no probe crosses a ReLU kink, large enough for the float loss.
+  const float eps = 5e-4f;
+  int checked = 0;
+  for (const std::size_t i : probe) {
+    std::vector<float> p = p0;
+    p[i] = p0[i] + eps;
+    const double up = loss_at(p);
+    p[i] = p0[i] - eps;
+    const double down = loss_at(p);
+    const double fd = (up - down) / (2.0 * eps);
+    const double scale = std::max({std::abs(fd), std::abs(double(grad[i])), 1e-3});
+    EXPECT_NEAR(grad[i], fd, 0.05 * scale + 2e-5) << "parameter " << i << " isa " << isa_name(isa);
+    ++checked;
+  }
+  EXPECT_EQ(checked, static_cast<int>(probe.size()));
+}
+
+TEST(ConvNet, GradientMatchesFiniteDifferencesPortable) {
+  check_gradient(Isa::kPortable);
+}
+
+TEST(ConvNet, GradientMatchesFiniteDifferencesBestIsa) {
+  check_gradient(best_isa());
+}
+
+float mean_loss(ConvNet& net, const std::vector<test::Sample>& samples) {
+  double s = 0.0;
+  std::vector<float> out(3);
+  for (const auto& x : samples) {
+    net.forward(x.rgb, out);
+    for (int i = 0; i < 3; ++i) s += (out[i] - x.target[i]) * (out[i] - x.target[i]);
+  }
+  return static_cast<float>(s / (3.0 * double(samples.size())));
+}
+
+TEST(ConvNet, LearnsWhereTheBarIs) {
+  for (const Loss loss : {Loss::kMse, Loss::kBce}) {
+    ConvNetOptions o;
+    o.batch = 16;
+    o.loss = loss;
+    o.optimizer.ema = 0.99f;
+    ConvNet net(tiny_arch(), o);
+    std::mt19937 gen(1);
+    std::vector<test::Sample> held_out;
+    for (int i = 0; i < 60; ++i) held_out.push_back(test::bar_sample(16, gen));
+    const float before = mean_loss(net, held_out);
+    std::vector<std::uint8_t> rgb;
+    std::vector<float> target;
+    for (int step = 0; step < 400; ++step) {
+      test::batch_of(16, 16, gen, rgb, target);
+      net.train_batch(rgb, target, 16);
+    }
+    const float after = mean_loss(net, held_out);
+    EXPECT_LT(after, 0.05f) << to_string(loss) << " before " << before;
+    EXPECT_LT(after, 0.3f * before) << to_string(loss);
+    EXPECT_EQ(net.train_steps(), 400u);
+  }
+}
+
+TEST(ConvNet, SameSeedSameSamplesSameBits) {
+  ConvNetOptions o;
+  o.batch = 8;
+  o.optimizer.ema = 0.9f;
+  ConvNet a(tiny_arch(), o), b(tiny_arch(), o);
+  std::mt19937 ga(5), gb(5);
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> target;
+  for (int step = 0; step < 20; ++step) {
+    test::batch_of(16, 8, ga, rgb, target);
+    const float la = a.train_batch(rgb, target, 8);
+    test::batch_of(16, 8, gb, rgb, target);
+    const float lb = b.train_batch(rgb, target, 8);
+    ASSERT_EQ(la, lb);
+  }
+  const auto pa = a.inference_params();
+  const auto pb = b.inference_params();
+  ASSERT_TRUE(std::equal(pa.begin(), pa.end(), pb.begin()));
+  o.seed = 2;
+  ConvNet c(tiny_arch(), o);
+  EXPECT_FALSE(std::equal(c.params().begin(), c.params().end(), a.params().begin()));
+}
+
+TEST(ConvNet, HandOverCopiesTheInferenceWeights) {
+  ConvNetOptions o;
+  o.batch = 8;
+  o.optimizer.ema = 0.95f;
+  ConvNet learner(tiny_arch(), o), inference(tiny_arch(), o);
+  std::mt19937 gen(7);
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> target;
+  for (int step = 0; step < 30; ++step) {
+    test::batch_of(16, 8, gen, rgb, target);
+    learner.train_batch(rgb, target, 8);
+  }
+  ASSERT_TRUE(inference.copy_weights_from(learner));
+  const test::Sample s = test::bar_sample(16, gen);
+  std::vector<float> x(3), y(3);
+  learner.forward(s.rgb, x);
+  inference.forward(s.rgb, y);
+  EXPECT_EQ(x, y);
+  ConvNetArch other = tiny_arch();
+  other.head = 16;
+  ConvNet different(other, o);
+  EXPECT_FALSE(different.copy_weights_from(learner));
+}
+
+TEST(ConvNet, Int8FollowsFloat) {
+  ConvNetOptions o;
+  o.batch = 16;
+  ConvNet net(tiny_arch(), o);
+  std::mt19937 gen(11);
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> target;
+  for (int step = 0; step < 200; ++step) {
+    test::batch_of(16, 16, gen, rgb, target);
+    net.train_batch(rgb, target, 16);
+  }
+  std::vector<test::Sample> frames;
+  for (int i = 0; i < 40; ++i) frames.push_back(test::bar_sample(16, gen));
+  std::vector<float> f(3), q(3);
+  for (int i = 0; i < 16; ++i) net.forward(frames[i].rgb, f);  // calibration
+  EXPECT_THROW(ConvNet(tiny_arch(), o).refresh_int8(), std::logic_error);
+  net.refresh_int8();
+  double worst = 0.0, sum = 0.0;
+  for (const auto& s : frames) {
+    net.forward(s.rgb, f);
+    net.forward_int8(s.rgb, q);
+    for (int i = 0; i < 3; ++i) {
+      worst = std::max(worst, double(std::abs(f[i] - q[i])));
+      sum += std::abs(f[i] - q[i]);
+    }
+  }
+  EXPECT_LT(worst, 0.08);
+  EXPECT_LT(sum / (3.0 * double(frames.size())), 0.02);
+}
+
+TEST(ConvNet, RefusesBadInput) {
+  ConvNetOptions o;
+  o.batch = 4;
+  ConvNet net(tiny_arch(), o);
+  std::vector<std::uint8_t> rgb(16 * 16 * 3 * 2);
+  std::vector<float> target(6, 0.5f), out(3);
+  EXPECT_THROW(net.train_batch(rgb, target, 3), std::invalid_argument);  // sizes disagree
+  EXPECT_THROW(net.train_batch(rgb, target, 0), std::invalid_argument);
+  target[4] = std::nanf("");
+  EXPECT_THROW(net.train_batch(rgb, target, 2), std::invalid_argument);
+  EXPECT_THROW(net.forward(std::span(rgb).first(16 * 16 * 3 - 1), out), std::invalid_argument);
+  ConvNetArch bad = tiny_arch();
+  bad.channels[1] = 20;
+  EXPECT_THROW(ConvNet(bad, o), std::invalid_argument);
+  o.batch = 0;
+  EXPECT_THROW(ConvNet(tiny_arch(), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace bcnav::fw::nn
