@@ -16,6 +16,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "nn/weights_file.hpp"
+
 namespace bcnav::fw::learn {
 namespace {
 
@@ -27,23 +29,9 @@ constexpr std::uint32_t kVersion = 1;
 constexpr std::size_t kHeaderSize = 96;
 constexpr std::size_t kHeaderCrcAt = 92;
 
-// CRC-32 (IEEE 802.3, reflected, as zlib's crc32), table-driven.
-constexpr std::array<std::uint32_t, 256> make_crc_table() {
-  std::array<std::uint32_t, 256> table{};
-  for (std::uint32_t n = 0; n < 256; ++n) {
-    std::uint32_t c = n;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[n] = c;
-  }
-  return table;
-}
-constexpr auto kCrcTable = make_crc_table();
-
+// The CRC-32 every bcnav file uses (nn/weights_file.hpp), over raw bytes.
 std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 0) {
-  const auto* p = static_cast<const std::uint8_t*>(data);
-  crc = ~crc;
-  for (std::size_t i = 0; i < n; ++i) crc = kCrcTable[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
-  return ~crc;
+  return nn::crc32({static_cast<const std::uint8_t*>(data), n}, crc);
 }
 
 struct Header {

@@ -1,13 +1,31 @@
-// Shared pieces of the ConvNet tests: a tiny shape and a synthetic task with a known answer.
+// Shared pieces of the ConvNet tests: random tensors, the kernel tables to test, a tiny shape
+// and a synthetic task with a known answer.
 #pragma once
 
 #include <cstdint>
 #include <random>
 #include <vector>
 
+#include "nn/convnet/conv_kernels.hpp"
 #include "nn/convnet/convnet.hpp"
 
 namespace bcnav::fw::nn::test {
+
+// n values uniform in [-1, 1) from a seed.
+inline std::vector<float> random_vec(std::size_t n, std::uint32_t seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<float> d(-1.0f, 1.0f);
+  std::vector<float> v(n);
+  for (auto& x : v) x = d(gen);
+  return v;
+}
+
+// The fast kernel tables this machine runs (portable always).
+inline std::vector<const ConvKernels*> fast() {
+  std::vector<const ConvKernels*> k{&conv_kernels_portable()};
+  if (avx2_supported()) k.push_back(&conv_kernels_avx2());
+  return k;
+}
 
 inline ConvNetArch tiny_arch() {
   ConvNetArch a;

@@ -18,19 +18,8 @@
 namespace bcnav::fw::nn {
 namespace {
 
-std::vector<float> random_vec(std::size_t n, std::uint32_t seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<float> d(-1.0f, 1.0f);
-  std::vector<float> v(n);
-  for (auto& x : v) x = d(gen);
-  return v;
-}
-
-std::vector<const ConvKernels*> fast() {
-  std::vector<const ConvKernels*> k{&conv_kernels_portable()};
-  if (avx2_supported()) k.push_back(&conv_kernels_avx2());
-  return k;
-}
+using test::fast;
+using test::random_vec;
 
 std::string name_of(const ConvS2Geom& g) {
   return std::to_string(g.in_h) + "x" + std::to_string(g.in_w) + "x" + std::to_string(g.in_c) +

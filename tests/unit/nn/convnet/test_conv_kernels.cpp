@@ -6,24 +6,14 @@
 #include <random>
 #include <vector>
 
+#include "convnet_test_util.hpp"
 #include "nn/convnet/conv_kernels.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
 
-std::vector<float> random_vec(std::size_t n, std::uint32_t seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<float> d(-1.0f, 1.0f);
-  std::vector<float> v(n);
-  for (auto& x : v) x = d(gen);
-  return v;
-}
-
-std::vector<const ConvKernels*> fast() {
-  std::vector<const ConvKernels*> k{&conv_kernels_portable()};
-  if (avx2_supported()) k.push_back(&conv_kernels_avx2());
-  return k;
-}
+using test::fast;
+using test::random_vec;
 
 void expect_close(const std::vector<float>& a, const std::vector<float>& b, const char* what,
                   const char* kernels) {
