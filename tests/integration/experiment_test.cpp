@@ -135,9 +135,15 @@ TEST(Experiment, SmokeProtocolRunsEveryRunAndWritesResults) {
     };
     EXPECT_TRUE(count(on_first) == 3 || count(on_second) == 3) << id << "\n" << cmds;
   }
-  EXPECT_EQ(train, 15);    // 5 worlds x 3 cycles
+  // The default learner (replay) trains on the paper's five worlds and then five generated
+  // ones, and its buffer passes from run to run.
+  EXPECT_EQ(train, 30);    // 10 worlds x 3 cycles
   EXPECT_EQ(test, 3);      // 3 test worlds x 1 episode
   EXPECT_EQ(baseline, 6);  // laser and blind in the same episodes
+  int generated = 0;
+  for (const auto& e : fs::directory_iterator(out + "/worlds")) generated += e.path().extension() == ".yaml";
+  EXPECT_EQ(generated, 5);
+  EXPECT_TRUE(fs::exists(out + "/b8/seed1/replay.bin"));
   for (int c = 1; c <= 3; ++c) {
     const std::string w = out + "/b8/seed1/weights/after_cycle" + std::to_string(c) + ".bcnw";
     EXPECT_TRUE(fs::exists(w) && fs::file_size(w) > 0) << w;
@@ -155,6 +161,9 @@ TEST(Experiment, SmokeProtocolRunsEveryRunAndWritesResults) {
     EXPECT_TRUE(c.at("controller_seed").is_number_unsigned()) << c["id"];
     for (const char* args : {"record_args", "controller_args", "sim_args"})
       EXPECT_FALSE(c.at(args).empty()) << c["id"] << " " << args;
+    const std::string controller = c.at("controller_args").dump();
+    EXPECT_NE(controller.find("\"conv\""), std::string::npos) << c["id"] << " " << controller;
+    EXPECT_NE(controller.find("\"sector-min\""), std::string::npos) << c["id"];
   }
 
   // Results over the runs (tools/analysis), and the report when it is built.
@@ -164,7 +173,7 @@ TEST(Experiment, SmokeProtocolRunsEveryRunAndWritesResults) {
   const std::string results_json = read_file(out + "/results.json");
   EXPECT_FALSE(json::parse(results_json, nullptr, false).is_discarded()) << results_json;
   const json results = json::parse(results_json, nullptr, false);
-  EXPECT_EQ(results.value("runs_total", -1), 24);
+  EXPECT_EQ(results.value("runs_total", -1), 39);
   EXPECT_TRUE(results["skipped"].empty()) << results["skipped"].dump();
   EXPECT_EQ(results["episodes"].size(), 9u);  // 3 test episodes and 6 of the baselines
   const std::string results_md = read_file(out + "/results.md");
