@@ -217,10 +217,12 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
     c.monitor.image_width = static_cast<std::uint16_t>(o.model.conv_input);
     c.monitor.image_height = static_cast<std::uint16_t>(o.model.conv_input);
     if (const std::string e = nn::check(opt); !e.empty()) return fail("--lr-schedule", e);
-  } else if (optimizer != "adamw" || schedule != "constant" || loss != "mse" ||
-             o.model.conv.optimizer.ema > 0.0f || o.model.conv.optimizer.weight_decay > 0.0f) {
-    return fail("--net", "--optimizer, --lr-schedule, --loss, --ema and --weight-decay are for "
-                         "--net conv (the paper's networks train with SGD-Nesterov)");
+  } else if (app.count("--optimizer") + app.count("--lr-schedule") + app.count("--lr-steps") +
+                 app.count("--warmup") + app.count("--loss") + app.count("--ema") +
+                 app.count("--weight-decay") + app.count("--net-input") > 0) {
+    return fail("--net", "--optimizer, --lr-schedule, --lr-steps, --warmup, --loss, --ema, "
+                         "--weight-decay and --net-input are for --net conv (the paper's "
+                         "networks train with SGD-Nesterov at their own input size)");
   }
   o.replay = replay_n > 0;
   o.replay_options.buffer.capacity = replay_n > 0 ? replay_n : 1;

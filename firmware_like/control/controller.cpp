@@ -6,6 +6,8 @@
 #include <tuple>
 #include <utility>
 
+#include "control/prediction_error.hpp"
+
 namespace bcnav::fw::control {
 
 namespace {
@@ -244,12 +246,9 @@ void Controller::forward() {
   have_prediction_ = true;
   ++summary_.forwards;
   if (labels_valid_) {
-    double s = 0.0;
-    for (int i = 0; i < cells_; ++i) {
-      const double e = static_cast<double>(predicted_[i]) - target_[i];
-      s += e * e;
-    }
-    frame_loss_ = static_cast<float>(s / cells_);
+    const auto n = static_cast<std::size_t>(cells_);
+    frame_loss_ = static_cast<float>(mean_squared_error(std::span(predicted_.data(), n),
+                                                        std::span(target_.data(), n)));
     summary_.loss_sum += frame_loss_;
     ++summary_.loss_count;
   }
@@ -352,12 +351,8 @@ void Controller::learn() {
         // The same frame through the untrained network: what the learning has gained.
         reference_->forward(std::span<const std::uint8_t>(image_->data.data(), in),
                             std::span(reference_out_.data(), target.size()));
-        double sum = 0.0;
-        for (std::size_t i = 0; i < target.size(); ++i) {
-          const double e = static_cast<double>(reference_out_[i]) - target[i];
-          sum += e * e;
-        }
-        pending_reference_loss_ = sum / static_cast<double>(target.size());
+        pending_reference_loss_ =
+            mean_squared_error(std::span(reference_out_.data(), target.size()), target);
         pending_reference_stamp_ = now_ns_;
       }
     }

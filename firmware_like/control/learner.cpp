@@ -3,6 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "control/prediction_error.hpp"
 #include "hal/common/monotonic.hpp"
 
 namespace bcnav::fw::control {
@@ -17,12 +18,7 @@ float mean(std::span<const float> v) {
 float sample_loss(nn::Model& model, std::span<const std::uint8_t> rgb,
                   std::span<const float> target, std::span<float> scratch) {
   model.forward(rgb, scratch);
-  double s = 0.0;
-  for (std::size_t i = 0; i < target.size(); ++i) {
-    const double e = static_cast<double>(scratch[i]) - target[i];
-    s += e * e;
-  }
-  return target.empty() ? 0.0f : static_cast<float>(s / static_cast<double>(target.size()));
+  return static_cast<float>(mean_squared_error(scratch.first(target.size()), target));
 }
 
 void check_replay(const ReplayTrainer* replay, const nn::Model& model) {
