@@ -71,6 +71,11 @@ inline constexpr const char* kFastDdsVersion = FASTRTPS_VERSION_STR;
 add_library(bcnav_version INTERFACE)
 target_include_directories(bcnav_version INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
+# One include root: every project header is included by its path from the repository root
+# ("sim_backend/world/world.hpp"), so an include line says which folder, and so which layer, it
+# reaches into. Generated headers keep the roots of their targets (bcnav_msgs, bcnav_version).
+include_directories(${PROJECT_SOURCE_DIR})
+
 add_subdirectory(idl)
 add_subdirectory(hal)
 add_subdirectory(firmware_like)

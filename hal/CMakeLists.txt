@@ -2,7 +2,6 @@
 # (header-only, standard library only): the controller core links it and nothing else of hal/.
 # Each board is its own library, linked only by the binary that chooses it.
 add_library(bcnav_hal INTERFACE)
-target_include_directories(bcnav_hal INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bcnav_hal INTERFACE Threads::Threads)
 
 add_subdirectory(dds)       # bcnav_hal_dds: Fast DDS readers and writers (bcnav-sim, a robot)

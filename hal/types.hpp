@@ -14,10 +14,12 @@
 
 namespace bcnav::hal {
 
-inline constexpr std::size_t kMaxRays = 1440;                 // LASER_SCAN_MAX_RAYS on the wire
-inline constexpr std::size_t kMaxImageBytes = 256 * 256 * 3;  // CAMERA_MAX_BYTES on the wire
-inline constexpr std::size_t kMaxCells = 24;
-inline constexpr std::size_t kMaxStages = 8;
+// The wire's bounds (idl/), which this file does not include: hal/dds/convert.cpp checks each
+// against the generated types at compile time.
+inline constexpr std::size_t kMaxRays = 1440;                 // LASER_SCAN_MAX_RAYS
+inline constexpr std::size_t kMaxImageBytes = 256 * 256 * 3;  // CAMERA_MAX_BYTES
+inline constexpr std::size_t kMaxCells = 24;                  // MAX_CELLS
+inline constexpr std::size_t kMaxStages = 8;                  // ControllerStatus's stage arrays
 
 // A planar 360 degree scan: ray i points at angle_min_rad + i * angle_increment_rad.
 struct ScanData {

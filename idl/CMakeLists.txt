@@ -1,6 +1,6 @@
 # The wire: OMG IDL of every topic type, compiled by fastddsgen at build time into the
-# bcnav_msgs library, plus bcnav_wire (topic table, QoS and participant set-up) that every
-# DDS process of the project shares. Nothing generated is committed.
+# bcnav_msgs library, plus bcnav_wire (topic table, QoS, participant set-up and the endpoints
+# of each role) that every DDS process of the project shares. Nothing generated is committed.
 
 set(BCNAV_IDL_FILES
   SampleHeader.idl
@@ -55,9 +55,8 @@ add_custom_command(
   COMMENT "schema_text: embedding the IDL text of the wire types"
   VERBATIM)
 
-add_library(bcnav_wire STATIC wire/topics.cpp wire/participant.cpp wire/schema_text.cpp
-            ${schema_text_inc})
-target_include_directories(bcnav_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(bcnav_wire STATIC wire/topics.cpp wire/participant.cpp wire/endpoints.cpp
+            wire/schema_text.cpp ${schema_text_inc})
 target_include_directories(bcnav_wire PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen/wire)
 target_link_libraries(bcnav_wire PUBLIC bcnav_msgs)
 bcnav_project_target(bcnav_wire)

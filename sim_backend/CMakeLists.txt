@@ -1,5 +1,7 @@
-# The simulation backend: stands in for the physical robot. May depend on Simbody, OpenCV and
-# DDS; nothing in firmware_like/ or hal/ may include anything from here.
+# The simulation backend: stands in for the physical robot. May depend on Simbody, OpenCV, DDS
+# (node/ only), idl/ and hal/common (the process helpers every layer shares). Nothing in
+# firmware_like/ includes anything from here; in hal/ only the loopback board does, the board
+# whose robot is this simulation in the controller's own process.
 add_subdirectory(world)       # world model, files, textures, outline geometry
 add_subdirectory(sensors)     # laser, camera
 add_subdirectory(physics)     # Simbody robot

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# The README's test command: installs what is missing, builds everything, runs every test,
-# then builds the unit tests with AddressSanitizer + UndefinedBehaviorSanitizer and runs them.
+# The README's test command: installs what is missing, checks the sources' layout, builds
+# everything, runs every test, then builds the unit tests with AddressSanitizer +
+# UndefinedBehaviorSanitizer and runs them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh
+echo "== layout: clang-format =="
+tools/check-format.sh
 tools/build.sh
 
 echo "== tests: unit, alloc, fuzz (in parallel) =="

@@ -26,8 +26,9 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # MCAP recordings (bcnav_mcap): zstd and lz4 chunks, zlib's CRC32
   liblz4-dev libzstd-dev zlib1g-dev
-  # tests and benchmarks; clang + its runtime build the libFuzzer target (tests/fuzz)
-  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+  # tests and benchmarks; clang + its runtime build the libFuzzer target (tests/fuzz);
+  # clang-format checks the layout of every source file (tools/check-format.sh)
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev clang-format
 )
 # Node for the JavaScript MCAP check (tests/js). Only from apt when there is no node at all:
 # Debian's npm over another Node installation (e.g. NodeSource's) conflicts with it.

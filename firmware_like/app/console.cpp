@@ -1,4 +1,4 @@
-#include "app/console.hpp"
+#include "firmware_like/app/console.hpp"
 
 #include <cstdio>
 

@@ -1,23 +1,19 @@
 // bcnav-controller: the robot's controller as a process. Composition only: it parses the
-// command line, makes the networks, the learner, a board (DDS or loopback), the event log and
-// the controller, runs the loop, and reports. Everything that allocates happens here, before
-// the loop starts or after it ends.
+// command line, makes the networks, the learner, a board (DDS, loopback or replay: boards.hpp),
+// the event log and the controller, runs the loop, and reports. Everything that allocates
+// happens here, before the loop starts or after it ends.
 #include <cstdio>
 #include <fstream>
 #include <memory>
 #include <optional>
 
-#include "app/console.hpp"
-#include "app/options.hpp"
-#include "control/controller.hpp"
-#include "control/realtime.hpp"
+#include "firmware_like/app/boards.hpp"
+#include "firmware_like/app/console.hpp"
+#include "firmware_like/app/options.hpp"
+#include "firmware_like/control/controller.hpp"
+#include "firmware_like/control/realtime.hpp"
 #include "hal/common/monotonic.hpp"
 #include "hal/common/stop_signal.hpp"
-#include "hal/dds/dds_board.hpp"
-#include "hal/loopback/loopback_board.hpp"
-#include "hal/replay/mcap_source.hpp"
-#include "hal/replay/replay_board.hpp"
-#include "simulation/simulation.hpp"
 
 namespace {
 
@@ -51,9 +47,9 @@ nn::ModelOptions model_options(const app::Options& o) {
 
 std::unique_ptr<control::ReplayTrainer> make_replay(const app::Options& o, const nn::Model& net) {
   if (!o.replay) return nullptr;
-  auto replay = std::make_unique<control::ReplayTrainer>(
-      o.replay_options, net.input_size(), net.outputs(),
-      cells::is_boundary(o.controller.labels.kind));
+  auto replay =
+      std::make_unique<control::ReplayTrainer>(o.replay_options, net.input_size(), net.outputs(),
+                                               cells::is_boundary(o.controller.labels.kind));
   const std::string& file = o.replay_options.file;
   if (!file.empty() && std::ifstream(file).good()) {
     if (auto err = replay->load(file)) throw std::invalid_argument(*err);
@@ -74,8 +70,7 @@ std::unique_ptr<control::Learner> make_learner(const app::Options& o, bool threa
   if (!o.weights.empty()) {
     if (auto err = load_weights(*master, o.weights, o)) throw std::invalid_argument(*err);
     std::printf("[bcnav-controller] loaded %s (%s, %llu updates)\n", o.weights.c_str(),
-                master->describe().c_str(),
-                static_cast<unsigned long long>(master->train_steps()));
+                master->describe().c_str(), static_cast<unsigned long long>(master->train_steps()));
   }
   auto replay = make_replay(o, *master);
   const bool int8 = o.controller.inference == control::Inference::kInt8;
@@ -88,14 +83,15 @@ std::unique_ptr<control::Learner> make_learner(const app::Options& o, bool threa
       std::move(master), std::move(spares), int8,
       [] {
         const control::RealtimeResult r = control::lower_thread_priority();
-        if (!r.ok()) std::fprintf(stderr, "[bcnav-controller] learner thread: %s\n", r.message.data());
+        if (!r.ok())
+          std::fprintf(stderr, "[bcnav-controller] learner thread: %s\n", r.message.data());
       },
       std::move(replay));
 }
 
 void write_stats(const std::string& path, const app::Options& o, const control::Controller& c,
                  const control::LearnerStats& ls, double control_s, double wall_s,
-                 const std::string& replay_json) {
+                 const std::string& board_field) {
   std::ofstream out(path);
   const control::ControllerSummary& s = c.summary();
   const control::StageStats& st = c.loop_stats();
@@ -129,7 +125,7 @@ void write_stats(const std::string& path, const app::Options& o, const control::
       << "  \"skipped_cycles\": " << st.skipped_cycles() << ",\n"
       << "  \"clock_restarts\": " << s.clock_restarts << ",\n"
       << "  \"drive_digest\": \"" << std::hex << s.drive_digest << std::dec << "\",\n";
-  if (!replay_json.empty()) out << "  \"replay\": " << replay_json << ",\n";
+  if (!board_field.empty()) out << "  " << board_field << ",\n";
   out << "  \"stages\": {";
   for (std::size_t i = 0; i < st.stage_count(); ++i) {
     const auto& t = st.stage(i);
@@ -152,44 +148,14 @@ int run(const app::Options& o) {
   const bool threaded_learner = !lockstep;  // lockstep trains inside the tick: reproducible
   auto learner = make_learner(o, threaded_learner);
 
-  std::unique_ptr<hal::dds::DdsBoard> dds;
-  std::unique_ptr<hal::loopback::LoopbackBoard> loopback;
-  std::unique_ptr<hal::replay::ReplayBoard> replay;
-  std::optional<hal::Board> board;
-  const auto patience = std::chrono::milliseconds(static_cast<long>(o.lockstep_patience_s * 1000));
-  if (o.board == app::BoardKind::kDds) {
-    hal::dds::DdsBoardOptions bo;
-    bo.domain = o.domain;
-    bo.lockstep = lockstep;
-    bo.lockstep_patience = patience;
-    dds = std::make_unique<hal::dds::DdsBoard>(bo);
-    board.emplace(dds->board());
-  } else if (o.board == app::BoardKind::kReplay) {
-    replay = std::make_unique<hal::replay::ReplayBoard>(
-        std::make_unique<bcnav::replay::McapSource>(o.recording),
-        hal::replay::ReplayBoardOptions{.patience = patience});
-    board.emplace(replay->board());
-  } else {
-    sim::SimConfig sc;
-    sc.world = o.world;  // empty: the default world
-    sc.spawn = o.spawn;
-    sc.seed = o.sim_seed;
-    // The in-process camera renders what the network takes (128 x 128 for --net small); over
-    // DDS the simulation's --camera-width/--camera-height must match, or the failsafe says so.
-    sc.camera.width = learner->master().input_width();
-    sc.camera.height = learner->master().input_height();
-    loopback = std::make_unique<hal::loopback::LoopbackBoard>(sc, patience);
-    board.emplace(loopback->board());
-  }
-  auto stop_board = [&] {
-    if (dds) dds->stop();
-    if (loopback) loopback->stop();
-    if (replay) replay->stop();
-  };
+  const std::unique_ptr<app::OwnedBoard> board =
+      app::make_board(o, learner->master().input_width(), learner->master().input_height());
+  const hal::Board drivers = board->board();
 
-  app::TeeTelemetry tee(board->telemetry);
-  hal::Board wired{board->clock,   board->scanner, board->camera, board->pose,
-                   board->contact, board->drive,   tee,           board->link};
+  app::TeeTelemetry tee(drivers.telemetry);
+  hal::Board wired{drivers.clock, drivers.scanner, drivers.camera,
+                   drivers.pose,  drivers.contact, drivers.drive,
+                   tee,           drivers.link};
   control::EventLog log(o.log_path);
 
   std::printf(
@@ -212,45 +178,11 @@ int run(const app::Options& o) {
   }
   std::fflush(stdout);
 
-  if (replay) {
-    // The controller takes its period from the clock: wait for the recording's first tick.
-    hal::Wake w = hal::Wake::kTimedOut;
-    while (!hal::stop_requested() && (w = wired.clock.sleep_until(0)) == hal::Wake::kTimedOut) {
-    }
-    if (w != hal::Wake::kReached) {
-      const hal::replay::ReplayBoardResult r = replay->result();
-      std::fprintf(stderr, "[bcnav-controller] replay of %s: %s\n", o.recording.c_str(),
-                   r.error ? r.error->c_str() : "stopped before the first tick");
-      for (const auto& d : r.damage) {
-        std::fprintf(stderr, "[bcnav-controller] recording %s damaged at offset %llu: %s\n",
-                     o.recording.c_str(), static_cast<unsigned long long>(d.offset),
-                     d.what.c_str());
-      }
-      return 2;
-    }
-  }
-  if (lockstep && o.board == app::BoardKind::kDds) {
-    std::printf("[bcnav-controller] waiting for the simulation's clock on domain %d...\n",
-                o.domain);
-    std::fflush(stdout);
-    int waited = 0;
-    while (!hal::stop_requested() && wired.clock.sleep_until(0) == hal::Wake::kTimedOut) {
-      if (++waited % 10 == 0) {
-        std::printf(
-            "[bcnav-controller] still no simulation clock after %d s (is bcnav-sim "
-            "running on domain %d?)\n",
-            waited, o.domain);
-        std::fflush(stdout);
-      }
-    }
-    if (hal::stop_requested()) {
-      std::printf("[bcnav-controller] signal before the simulation started: nothing to do\n");
-      return 0;
-    }
-  }
+  if (const std::optional<int> not_ready = board->wait_until_ready()) return *not_ready;
   std::unique_ptr<nn::Model> untrained;
   if (o.score_untrained) {
-    untrained = nn::make_model(o.net, cells::cell_count(o.controller.labels.kind), model_options(o));
+    untrained =
+        nn::make_model(o.net, cells::cell_count(o.controller.labels.kind), model_options(o));
   }
   control::Controller controller(wired, *learner, log, o.controller, untrained.get());
   std::atomic<bool> stop{false};
@@ -262,7 +194,7 @@ int run(const app::Options& o) {
         stop.store(true);
         // Lockstep: wake the wait for the next tick now. Real time: the loop ends within a
         // period and its last command, a stop, must still go out before the board stops.
-        if (lockstep) stop_board();
+        if (lockstep) board->stop();
       },
       [&controller] { return controller.waits(); });
   if (o.rt) {
@@ -281,7 +213,7 @@ int run(const app::Options& o) {
   if (!lockstep) wired.drive.write(halt);
   learner->stop();
   console.stop();
-  stop_board();
+  board->stop();
 
   std::printf("\n[bcnav-controller] ran %.2f s of control time in %.2f s wall (%.1fx)\n",
               static_cast<double>(ran_ns) * 1e-9, wall_s,
@@ -316,29 +248,10 @@ int run(const app::Options& o) {
                 static_cast<unsigned long long>(log.dropped()));
   }
 
-  int code = 0;
-  std::string replay_json;
-  if (replay) {
-    const hal::replay::ReplayBoardResult r = replay->result();
-    for (const auto& d : r.damage) {
-      std::printf("[bcnav-controller] recording %s damaged at offset %llu: %s\n",
-                  o.recording.c_str(), static_cast<unsigned long long>(d.offset), d.what.c_str());
-    }
-    std::printf("%s\n", r.report.line().c_str());
-    replay_json = r.report.json();
-    replay_json.insert(replay_json.size() - 1,
-                       ", \"finished\": " + std::string(r.finished ? "true" : "false") +
-                           ", \"damage\": " + std::to_string(r.damage.size()) +
-                           ", \"repeated_ticks\": " + std::to_string(r.repeated_ticks) +
-                           ", \"incomplete_ticks\": " + std::to_string(r.incomplete_ticks));
-    if (r.error) {
-      std::fprintf(stderr, "[bcnav-controller] replay stopped: %s\n", r.error->c_str());
-      code = 2;
-    } else if (r.report.diverged()) {
-      code = 3;  // scripts tell "replayed, differs" from "could not replay" (2)
-    }
-  }
-  if (control::ReplayTrainer* trainer = learner->replay(); trainer && !o.replay_options.file.empty()) {
+  const app::BoardReport board_report = board->report();
+  int code = board_report.exit_code;
+  if (control::ReplayTrainer* trainer = learner->replay();
+      trainer && !o.replay_options.file.empty()) {
     if (auto err = trainer->save(o.replay_options.file)) {
       std::fprintf(stderr, "[bcnav-controller] cannot save the replay buffer: %s\n", err->c_str());
       code = 1;
@@ -349,11 +262,12 @@ int run(const app::Options& o) {
     }
   }
   if (ls.updates > 0 && threaded_learner) {
-    std::printf("learner: %llu updates in %.1f s (%.1f per second), published weights %.0f ms "
-                "old on average (at most %.0f ms)\n",
-                static_cast<unsigned long long>(ls.updates), wall_s,
-                wall_s > 0 ? static_cast<double>(ls.updates) / wall_s : 0.0,
-                ls.staleness_mean_ms, ls.staleness_max_ms);
+    std::printf(
+        "learner: %llu updates in %.1f s (%.1f per second), published weights %.0f ms "
+        "old on average (at most %.0f ms)\n",
+        static_cast<unsigned long long>(ls.updates), wall_s,
+        wall_s > 0 ? static_cast<double>(ls.updates) / wall_s : 0.0, ls.staleness_mean_ms,
+        ls.staleness_max_ms);
   }
   if (!o.save_weights.empty()) {
     if (auto err = learner->master().save(o.save_weights)) {
@@ -365,7 +279,7 @@ int run(const app::Options& o) {
   }
   if (!o.stats_path.empty())
     write_stats(o.stats_path, o, controller, ls, static_cast<double>(ran_ns) * 1e-9, wall_s,
-                replay_json);
+                board_report.stats_field);
   return code;
 }
 

@@ -1,4 +1,4 @@
-#include "app/options.hpp"
+#include "firmware_like/app/options.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -81,7 +81,8 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
                  "replay buffer of N frames (0 = off: train on each sample once, the paper)")
       ->check(CLI::Range(0, 200000))
       ->capture_default_str();
-  app.add_option("--replay-rule", rule, "replay: ring (the newest N) | reservoir (a uniform "
+  app.add_option("--replay-rule", rule,
+                 "replay: ring (the newest N) | reservoir (a uniform "
                  "sample of all frames seen, so older worlds stay)")
       ->check(CLI::IsMember({"ring", "reservoir"}))
       ->capture_default_str();
@@ -89,8 +90,9 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
                  "replay, lockstep: minibatch updates per new training frame (K)")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
-  app.add_option("--replay-file", o.replay_options.file,
-                 "replay: load the buffer from here at start (if the file exists), save it at exit");
+  app.add_option(
+      "--replay-file", o.replay_options.file,
+      "replay: load the buffer from here at start (if the file exists), save it at exit");
   app.add_option("--augment", augment,
                  "replay: none | default | key=value list (flip, brightness, contrast, gamma, "
                  "saturation, hue, channel_shuffle, grayscale, noise)")
@@ -219,16 +221,19 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
     if (const std::string e = nn::check(opt); !e.empty()) return fail("--lr-schedule", e);
   } else if (app.count("--optimizer") + app.count("--lr-schedule") + app.count("--lr-steps") +
                  app.count("--warmup") + app.count("--loss") + app.count("--ema") +
-                 app.count("--weight-decay") + app.count("--net-input") > 0) {
-    return fail("--net", "--optimizer, --lr-schedule, --lr-steps, --warmup, --loss, --ema, "
-                         "--weight-decay and --net-input are for --net conv (the paper's "
-                         "networks train with SGD-Nesterov at their own input size)");
+                 app.count("--weight-decay") + app.count("--net-input") >
+             0) {
+    return fail("--net",
+                "--optimizer, --lr-schedule, --lr-steps, --warmup, --loss, --ema, "
+                "--weight-decay and --net-input are for --net conv (the paper's "
+                "networks train with SGD-Nesterov at their own input size)");
   }
   o.replay = replay_n > 0;
   o.replay_options.buffer.capacity = replay_n > 0 ? replay_n : 1;
   o.replay_options.buffer.rule = *learn::parse_replay_rule(rule);
   o.replay_options.buffer.seed = o.net_seed;
-  if (auto e = learn::parse_augment(augment, o.replay_options.augment)) return fail("--augment", *e);
+  if (auto e = learn::parse_augment(augment, o.replay_options.augment))
+    return fail("--augment", *e);
   if (!o.replay && (o.replay_options.augment.any() || !o.replay_options.file.empty())) {
     return fail("--augment", "--augment and --replay-file need --replay N");
   }

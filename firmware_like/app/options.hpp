@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "control/controller.hpp"
-#include "nn/model.hpp"
+#include "firmware_like/control/controller.hpp"
+#include "firmware_like/nn/model.hpp"
 
 namespace bcnav::fw::app {
 

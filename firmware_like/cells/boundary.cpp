@@ -1,11 +1,11 @@
-#include "cells/boundary.hpp"
+#include "firmware_like/cells/boundary.hpp"
 
 #include <cmath>
 #include <cstddef>
 #include <limits>
 #include <numbers>
 
-#include "cells/angles.hpp"
+#include "firmware_like/cells/angles.hpp"
 
 namespace bcnav::fw::cells {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <span>
 
-#include "cells/cell_kind.hpp"
-#include "cells/scan_view.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/cells/scan_view.hpp"
 
 namespace bcnav::fw::cells {
 

@@ -1,4 +1,4 @@
-#include "cells/cell_kind.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
 
 namespace bcnav::fw::cells {
 

@@ -2,8 +2,8 @@
 // cells, and the per-tick label.
 #pragma once
 
-#include "cells/boundary.hpp"   // IWYU pragma: export
-#include "cells/cell_kind.hpp"  // IWYU pragma: export
-#include "cells/labels.hpp"     // IWYU pragma: export
-#include "cells/place.hpp"      // IWYU pragma: export
-#include "cells/scan_view.hpp"  // IWYU pragma: export
+#include "firmware_like/cells/boundary.hpp"   // IWYU pragma: export
+#include "firmware_like/cells/cell_kind.hpp"  // IWYU pragma: export
+#include "firmware_like/cells/labels.hpp"     // IWYU pragma: export
+#include "firmware_like/cells/place.hpp"      // IWYU pragma: export
+#include "firmware_like/cells/scan_view.hpp"  // IWYU pragma: export

@@ -1,9 +1,9 @@
-#include "cells/labels.hpp"
+#include "firmware_like/cells/labels.hpp"
 
 #include <cmath>
 #include <cstddef>
 
-#include "cells/place.hpp"
+#include "firmware_like/cells/place.hpp"
 
 namespace bcnav::fw::cells {
 

@@ -4,9 +4,9 @@
 
 #include <span>
 
-#include "cells/boundary.hpp"
-#include "cells/cell_kind.hpp"
-#include "cells/scan_view.hpp"
+#include "firmware_like/cells/boundary.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/cells/scan_view.hpp"
 
 namespace bcnav::fw::cells {
 

@@ -1,10 +1,10 @@
-#include "cells/place.hpp"
+#include "firmware_like/cells/place.hpp"
 
 #include <cmath>
 #include <cstddef>
 #include <numbers>
 
-#include "cells/cell_kind.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
 
 namespace bcnav::fw::cells {
 

@@ -8,7 +8,6 @@ set(BCNAV_CONTROL_SOURCES
   realtime.cpp
 )
 add_library(bcnav_control STATIC ${BCNAV_CONTROL_SOURCES})
-target_include_directories(bcnav_control PUBLIC ${PROJECT_SOURCE_DIR}/firmware_like)
 target_link_libraries(bcnav_control PUBLIC bcnav_hal)
 bcnav_project_target(bcnav_control)
 

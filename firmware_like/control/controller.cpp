@@ -1,4 +1,4 @@
-#include "control/controller.hpp"
+#include "firmware_like/control/controller.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,9 @@
 #include <tuple>
 #include <utility>
 
-#include "control/prediction_error.hpp"
+#include "firmware_like/control/fixed_text.hpp"
+#include "firmware_like/control/packed_rows.hpp"
+#include "firmware_like/control/prediction_error.hpp"
 
 namespace bcnav::fw::control {
 
@@ -21,13 +23,6 @@ std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t n) {
     h *= 1099511628211ULL;
   }
   return h;
-}
-
-template <std::size_t N>
-void copy_text(std::array<char, N>& out, const char* text) {
-  std::size_t i = 0;
-  for (; text != nullptr && text[i] != '\0' && i + 1 < N; ++i) out[i] = text[i];
-  out[i] = '\0';
 }
 
 double mean_of(const float* v, std::size_t n) {
@@ -49,7 +44,13 @@ PolicyConfig seeded(PolicyConfig c, std::uint64_t seed) {
 }
 
 // Where a tick's drive command came from (the event log's v3).
-enum Source : std::uint8_t { kSourceFailsafe, kSourceLaser, kSourceCnn, kSourceSafety, kSourceBlind };
+enum Source : std::uint8_t {
+  kSourceFailsafe,
+  kSourceLaser,
+  kSourceCnn,
+  kSourceSafety,
+  kSourceBlind
+};
 
 }  // namespace
 
@@ -91,7 +92,8 @@ const char* to_string(CnnPolicy policy) {
 }
 
 std::optional<CnnPolicy> parse_cnn_policy(std::string_view text) {
-  for (CnnPolicy p : {CnnPolicy::kPaper, CnnPolicy::kClearance, CnnPolicy::kLaser, CnnPolicy::kBlind}) {
+  for (CnnPolicy p :
+       {CnnPolicy::kPaper, CnnPolicy::kClearance, CnnPolicy::kLaser, CnnPolicy::kBlind}) {
     if (text == to_string(p)) return p;
   }
   return std::nullopt;
@@ -212,6 +214,11 @@ void Controller::read() {
   monitor_.check_link(link_);
   if (fresh_image_) ++summary_.frames;
   image_usable_ = fresh_image_ && monitor_.fault(Input::kCamera) == Fault::kNone;
+  if (image_usable_) pack_rows(*image_);  // every reader below takes the rows packed
+}
+
+std::span<const std::uint8_t> Controller::network_input() {
+  return {image_->data.data(), learner_.inference().input_size()};
 }
 
 void Controller::labels() {
@@ -228,7 +235,7 @@ void Controller::labels() {
 void Controller::forward() {
   if (!image_usable_) return;
   nn::Model& net = learner_.inference();
-  const auto pixels = std::span<const std::uint8_t>(image_->data.data(), net.input_size());
+  const auto pixels = network_input();
   const auto out = std::span(predicted_.data(), static_cast<std::size_t>(cells_));
   if (config_.inference == Inference::kInt8 && !int8_ready_ &&
       (learner_.stats().samples > 0 || float_calibration_frames_ > 0)) {
@@ -247,8 +254,8 @@ void Controller::forward() {
   ++summary_.forwards;
   if (labels_valid_) {
     const auto n = static_cast<std::size_t>(cells_);
-    frame_loss_ = static_cast<float>(mean_squared_error(std::span(predicted_.data(), n),
-                                                        std::span(target_.data(), n)));
+    frame_loss_ = static_cast<float>(
+        mean_squared_error(std::span(predicted_.data(), n), std::span(target_.data(), n)));
     summary_.loss_sum += frame_loss_;
     ++summary_.loss_count;
   }
@@ -307,7 +314,7 @@ void Controller::policy() {
     r.stamp_ns = now_ns_;
     r.tick = summary_.ticks;
     r.v[0] = failsafe ? 1.0 : 0.0;
-    copy_text(r.text, failsafe ? monitor_.reason() : "");
+    FixedText(r.text).str(failsafe ? monitor_.reason() : "");
     log_.append(r);
   }
   failsafe_was_active_ = failsafe;
@@ -343,14 +350,13 @@ void Controller::learn() {
     if (!trained_once_ || now_ns_ - last_train_ns_ >= train_period) {
       trained_once_ = true;
       last_train_ns_ = now_ns_;
-      const std::size_t in = learner_.inference().input_size();
+      const auto pixels = network_input();
       const auto target = std::span<const float>(target_.data(), static_cast<std::size_t>(cells_));
-      learner_.submit(std::span<const std::uint8_t>(image_->data.data(), in), target, now_ns_);
+      learner_.submit(pixels, target, now_ns_);
       ++summary_.training_samples;
       if (reference_ != nullptr) {
         // The same frame through the untrained network: what the learning has gained.
-        reference_->forward(std::span<const std::uint8_t>(image_->data.data(), in),
-                            std::span(reference_out_.data(), target.size()));
+        reference_->forward(pixels, std::span(reference_out_.data(), target.size()));
         pending_reference_loss_ =
             mean_squared_error(std::span(reference_out_.data(), target.size()), target);
         pending_reference_stamp_ = now_ns_;
@@ -421,9 +427,9 @@ void Controller::log_count(LogKind kind, std::uint32_t count) {
 
 void Controller::fill_status(hal::StatusData& s) const {
   s.stamp_ns = now_ns_;
-  copy_text(s.mode, to_string(config_.mode));
+  FixedText(s.mode).str(to_string(config_.mode));
   s.failsafe_active = !monitor_.ok();
-  copy_text(s.failsafe_reason, monitor_.ok() ? "" : monitor_.reason());
+  FixedText(s.failsafe_reason).str(monitor_.ok() ? "" : monitor_.reason());
   control::fill_status(loop_.stats(), s);
   const LearnerStats ls = learner_.stats();
   s.train_loss = ls.last_loss;

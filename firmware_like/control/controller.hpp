@@ -3,12 +3,12 @@
 //   read -> labels -> forward -> policy -> write -> learn -> telemetry
 //
 // read: the newest scan, frame, pose and contact state (lock-free hand-overs), the learner's
-// newest weights, and the input monitor's verdict. labels: the laser/pose-derived cell
-// activations for a new frame. forward: the CNN (float or int8) on the new frame. policy: the
-// mode's driver - the laser, the CNN, the CNN under the safety layer - or a stop when the
-// failsafe holds. write: the drive command. learn: every training period, the frame and its
-// labels to the learner (inline in lockstep, a thread in real time). telemetry: activations
-// for every frame, status once a second, the event log.
+// newest weights, and the input monitor's verdict; a frame it accepts has its rows packed.
+// labels: the laser/pose-derived cell activations for a new frame. forward: the CNN (float or
+// int8) on the new frame. policy: the mode's driver - the laser, the CNN, the CNN under the
+// safety layer - or a stop when the failsafe holds. write: the drive command. learn: every
+// training period, the frame and its labels to the learner (inline in lockstep, a thread in
+// real time). telemetry: activations for every frame, status once a second, the event log.
 //
 // Everything is sized in the constructor; a tick allocates nothing and throws nothing (sizes
 // are checked before the network is called).
@@ -19,19 +19,20 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <span>
 
-#include "cells/cells.hpp"
-#include "control/event_log.hpp"
-#include "control/input_monitor.hpp"
-#include "control/learner.hpp"
-#include "control/rate_loop.hpp"
-#include "control/stage_stats.hpp"
+#include "firmware_like/cells/cells.hpp"
+#include "firmware_like/control/event_log.hpp"
+#include "firmware_like/control/input_monitor.hpp"
+#include "firmware_like/control/learner.hpp"
+#include "firmware_like/control/rate_loop.hpp"
+#include "firmware_like/control/stage_stats.hpp"
+#include "firmware_like/nav/blind_policy.hpp"
+#include "firmware_like/nav/clearance_policy.hpp"
+#include "firmware_like/nav/cnn_paper_policy.hpp"
+#include "firmware_like/nav/laser_policy.hpp"
+#include "firmware_like/nav/safety_layer.hpp"
 #include "hal/board.hpp"
-#include "nav/blind_policy.hpp"
-#include "nav/clearance_policy.hpp"
-#include "nav/cnn_paper_policy.hpp"
-#include "nav/laser_policy.hpp"
-#include "nav/safety_layer.hpp"
 
 namespace bcnav::fw::control {
 
@@ -115,6 +116,9 @@ class Controller {
  private:
   void tick();
   void read();
+  // The new frame's pixels as every network takes them: input_size() bytes, rows packed (read()
+  // packed them). What the forward, the learner and the reference network are given.
+  std::span<const std::uint8_t> network_input();
   void labels();
   void forward();
   void policy();

@@ -1,4 +1,4 @@
-#include "control/event_log.hpp"
+#include "firmware_like/control/event_log.hpp"
 
 #include <chrono>
 #include <stdexcept>

@@ -1,10 +1,10 @@
-#include "control/input_monitor.hpp"
+#include "firmware_like/control/input_monitor.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <string_view>
 
-#include "control/fixed_text.hpp"
+#include "firmware_like/control/fixed_text.hpp"
 
 namespace bcnav::fw::control {
 

@@ -64,7 +64,8 @@ struct MonitorConfig {
   double absurd_range_m = 1000.0;
   std::uint32_t expected_rays = 0;  // 0: any count in 1..hal::kMaxRays
 
-  // The network's input size; frames must be RGB8 with step_bytes >= width * 3.
+  // The network's input size; frames must be RGB8 with step_bytes >= width * 3 and fit the
+  // buffer (padded rows are accepted: the controller packs them, control/packed_rows.hpp).
   std::uint16_t image_width = 256;
   std::uint16_t image_height = 256;
 

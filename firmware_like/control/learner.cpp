@@ -1,9 +1,9 @@
-#include "control/learner.hpp"
+#include "firmware_like/control/learner.hpp"
 
 #include <chrono>
 #include <stdexcept>
 
-#include "control/prediction_error.hpp"
+#include "firmware_like/control/prediction_error.hpp"
 #include "hal/common/monotonic.hpp"
 
 namespace bcnav::fw::control {

@@ -23,11 +23,11 @@
 #include <span>
 #include <thread>
 
+#include "firmware_like/control/replay_trainer.hpp"
+#include "firmware_like/nn/model.hpp"
 #include "hal/common/latest.hpp"
 #include "hal/common/mailbox_drivers.hpp"
 #include "hal/types.hpp"
-#include "control/replay_trainer.hpp"
-#include "nn/model.hpp"
 
 namespace bcnav::fw::control {
 

@@ -1,4 +1,4 @@
-#include "control/rate_loop.hpp"
+#include "firmware_like/control/rate_loop.hpp"
 
 #include <stdexcept>
 

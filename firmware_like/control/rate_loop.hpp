@@ -21,7 +21,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "control/stage_stats.hpp"
+#include "firmware_like/control/stage_stats.hpp"
 #include "hal/clock.hpp"
 
 namespace bcnav::fw::control {

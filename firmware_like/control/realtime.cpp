@@ -1,4 +1,4 @@
-#include "control/realtime.hpp"
+#include "firmware_like/control/realtime.hpp"
 
 #include <fcntl.h>
 #include <linux/capability.h>
@@ -15,7 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "control/fixed_text.hpp"
+#include "firmware_like/control/fixed_text.hpp"
 
 namespace bcnav::fw::control {
 

@@ -1,4 +1,4 @@
-#include "control/replay_trainer.hpp"
+#include "firmware_like/control/replay_trainer.hpp"
 
 #include <cstdio>
 #include <stdexcept>

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "learn/augment.hpp"
-#include "learn/replay_buffer.hpp"
-#include "nn/model.hpp"
-#include "nn/rng.hpp"
+#include "firmware_like/learn/augment.hpp"
+#include "firmware_like/learn/replay_buffer.hpp"
+#include "firmware_like/nn/model.hpp"
+#include "firmware_like/nn/rng.hpp"
 
 namespace bcnav::fw::control {
 

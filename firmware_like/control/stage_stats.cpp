@@ -1,11 +1,11 @@
-#include "control/stage_stats.hpp"
+#include "firmware_like/control/stage_stats.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 
-#include "control/fixed_text.hpp"
+#include "firmware_like/control/fixed_text.hpp"
 
 namespace bcnav::fw::control {
 
@@ -71,10 +71,7 @@ double LatencyHistogram::quantile_us(double q) const {
 
 int StageStats::add_stage(std::string_view name) {
   if (stage_count_ >= kMaxStages) return -1;
-  auto& dst = names_[stage_count_];
-  const std::size_t n = std::min(name.size(), kNameChars - 1);
-  std::copy_n(name.data(), n, dst.data());
-  dst[n] = '\0';
+  FixedText(names_[stage_count_]).str(name);  // truncated to fit, NUL-terminated
   stages_[stage_count_].reset();
   return static_cast<int>(stage_count_++);
 }

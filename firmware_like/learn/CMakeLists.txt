@@ -2,7 +2,6 @@
 # and the data augmentation. Standard library and bcnav_nn only: nn/rng.hpp for randomness,
 # nn/weights_file.hpp's CRC-32 for the buffer's file.
 add_library(bcnav_learn STATIC augment.cpp replay_buffer.cpp)
-target_include_directories(bcnav_learn PUBLIC ${PROJECT_SOURCE_DIR}/firmware_like)
 target_link_libraries(bcnav_learn PUBLIC bcnav_nn)
 bcnav_project_target(bcnav_learn)
 # The augmentation's per-pixel loops are plain C++ meant to vectorise (as in bcnav_nn); no FMA

@@ -1,6 +1,6 @@
 // Data augmentation: the draws, the colour matrix and lookup table they make, the per-pixel
 // pass, and the text form of the configuration (see augment.hpp for the definitions).
-#include "learn/augment.hpp"
+#include "firmware_like/learn/augment.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -48,7 +48,7 @@
 #include <string>
 #include <string_view>
 
-#include "nn/rng.hpp"
+#include "firmware_like/nn/rng.hpp"
 
 namespace bcnav::fw::learn {
 

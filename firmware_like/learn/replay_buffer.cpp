@@ -1,6 +1,6 @@
 // The replay buffer: storage and the two replacement rules, and its file (format in the
 // header).
-#include "learn/replay_buffer.hpp"
+#include "firmware_like/learn/replay_buffer.hpp"
 
 #include <algorithm>
 #include <array>
@@ -16,7 +16,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "nn/weights_file.hpp"
+#include "firmware_like/nn/weights_file.hpp"
 
 namespace bcnav::fw::learn {
 namespace {

@@ -40,7 +40,7 @@
 #include <string_view>
 #include <vector>
 
-#include "nn/rng.hpp"
+#include "firmware_like/nn/rng.hpp"
 
 namespace bcnav::fw::learn {
 

@@ -1,9 +1,11 @@
-#include "nav/blind_policy.hpp"
+#include "firmware_like/nav/blind_policy.hpp"
 
 namespace bcnav::fw::nav {
 
 BlindPolicy::BlindPolicy(const BlindPolicyConfig& config)
-    : config_(config), rng_(config.seed), left_s_(uniform(config.forward_min_s, config.forward_max_s)) {}
+    : config_(config),
+      rng_(config.seed),
+      left_s_(uniform(config.forward_min_s, config.forward_max_s)) {}
 
 double BlindPolicy::uniform(double lo, double hi) {
   // The top 53 bits as a double in [0, 1): exact, and the same on every build.

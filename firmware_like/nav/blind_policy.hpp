@@ -7,8 +7,8 @@
 
 #include <cstdint>
 
-#include "nav/turn_rng.hpp"
-#include "nav/twist.hpp"
+#include "firmware_like/nav/turn_rng.hpp"
+#include "firmware_like/nav/twist.hpp"
 
 namespace bcnav::fw::nav {
 

@@ -1,11 +1,11 @@
-#include "nav/clearance_policy.hpp"
+#include "firmware_like/nav/clearance_policy.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 
-#include "cells/angles.hpp"
-#include "cells/boundary.hpp"
+#include "firmware_like/cells/angles.hpp"
+#include "firmware_like/cells/boundary.hpp"
 
 namespace bcnav::fw::nav {
 

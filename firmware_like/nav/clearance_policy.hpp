@@ -33,9 +33,9 @@
 #include <numbers>
 #include <span>
 
-#include "cells/cell_kind.hpp"
-#include "nav/turn_rng.hpp"
-#include "nav/twist.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/nav/turn_rng.hpp"
+#include "firmware_like/nav/twist.hpp"
 
 namespace bcnav::fw::nav {
 

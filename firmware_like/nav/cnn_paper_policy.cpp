@@ -1,10 +1,10 @@
-#include "nav/cnn_paper_policy.hpp"
+#include "firmware_like/nav/cnn_paper_policy.hpp"
 
 #include <cmath>
 #include <cstddef>
 
-#include "cells/angles.hpp"
-#include "cells/boundary.hpp"
+#include "firmware_like/cells/angles.hpp"
+#include "firmware_like/cells/boundary.hpp"
 
 namespace bcnav::fw::nav {
 

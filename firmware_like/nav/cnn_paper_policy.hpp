@@ -9,8 +9,8 @@
 #include <numbers>
 #include <span>
 
-#include "nav/forward_turn.hpp"
-#include "nav/twist.hpp"
+#include "firmware_like/nav/forward_turn.hpp"
+#include "firmware_like/nav/twist.hpp"
 
 namespace bcnav::fw::nav {
 

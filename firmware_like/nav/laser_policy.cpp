@@ -1,6 +1,6 @@
-#include "nav/laser_policy.hpp"
+#include "firmware_like/nav/laser_policy.hpp"
 
-#include "nav/scan_geometry.hpp"
+#include "firmware_like/nav/scan_geometry.hpp"
 
 namespace bcnav::fw::nav {
 

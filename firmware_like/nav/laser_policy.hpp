@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <numbers>
 
-#include "cells/scan_view.hpp"
-#include "nav/forward_turn.hpp"
-#include "nav/twist.hpp"
+#include "firmware_like/cells/scan_view.hpp"
+#include "firmware_like/nav/forward_turn.hpp"
+#include "firmware_like/nav/twist.hpp"
 
 namespace bcnav::fw::nav {
 

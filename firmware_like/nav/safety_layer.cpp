@@ -1,9 +1,9 @@
-#include "nav/safety_layer.hpp"
+#include "firmware_like/nav/safety_layer.hpp"
 
 #include <algorithm>
 
-#include "cells/angles.hpp"
-#include "nav/scan_geometry.hpp"
+#include "firmware_like/cells/angles.hpp"
+#include "firmware_like/nav/scan_geometry.hpp"
 
 namespace bcnav::fw::nav {
 

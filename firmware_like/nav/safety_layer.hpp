@@ -12,9 +12,9 @@
 #include <numbers>
 #include <optional>
 
-#include "cells/scan_view.hpp"
+#include "firmware_like/cells/scan_view.hpp"
+#include "firmware_like/nav/twist.hpp"
 #include "hal/types.hpp"
-#include "nav/twist.hpp"
 
 namespace bcnav::fw::nav {
 

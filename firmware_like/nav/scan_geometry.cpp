@@ -1,10 +1,10 @@
-#include "nav/scan_geometry.hpp"
+#include "firmware_like/nav/scan_geometry.hpp"
 
 #include <cmath>
 #include <cstddef>
 #include <limits>
 
-#include "cells/angles.hpp"
+#include "firmware_like/cells/angles.hpp"
 
 namespace bcnav::fw::nav {
 namespace {

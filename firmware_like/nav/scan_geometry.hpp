@@ -3,7 +3,7 @@
 // drive on a reading it cannot trust.
 #pragma once
 
-#include "cells/scan_view.hpp"
+#include "firmware_like/cells/scan_view.hpp"
 
 namespace bcnav::fw::nav {
 

@@ -6,7 +6,6 @@
 #   bcnav_nn_int8     post-training quantization and the int8 kernels     (int8/)
 #   bcnav_nn          the network: storage, forward, training, weights files
 add_library(bcnav_nn_core STATIC cpu_features.cpp thread_pool.cpp)
-target_include_directories(bcnav_nn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(bcnav_nn_core PUBLIC Threads::Threads)
 bcnav_project_target(bcnav_nn_core)
 
@@ -34,11 +33,7 @@ if(BCNAV_NN_X86)
 endif()
 add_library(bcnav_nn STATIC network.cpp model.cpp weights_file.cpp arena.cpp optimizer.cpp
             ${BCNAV_NN_CONVNET_SOURCES})
-if(BCNAV_NN_X86)
-  target_compile_definitions(bcnav_nn PRIVATE BCNAV_NN_CONVNET_AVX2=1)
-else()
-  target_compile_definitions(bcnav_nn PRIVATE BCNAV_NN_CONVNET_AVX2=0)
-endif()
+target_compile_definitions(bcnav_nn PRIVATE BCNAV_NN_X86=$<BOOL:${BCNAV_NN_X86}>)
 target_link_libraries(bcnav_nn PUBLIC bcnav_nn_kernels bcnav_nn_int8 bcnav_nn_core)
 bcnav_project_target(bcnav_nn)
 # The network's own loops (input conversion, calibration maxima, gradient partial sums) are

@@ -1,4 +1,4 @@
-#include "nn/arena.hpp"
+#include "firmware_like/nn/arena.hpp"
 
 #include <cstdlib>
 #include <cstring>

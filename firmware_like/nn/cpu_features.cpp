@@ -1,4 +1,4 @@
-#include "nn/cpu_features.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
 
 #include <cstdlib>
 #include <cstring>

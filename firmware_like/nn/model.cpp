@@ -1,4 +1,4 @@
-#include "nn/model.hpp"
+#include "firmware_like/nn/model.hpp"
 
 #include <stdexcept>
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <string_view>
 
-#include "nn/arch.hpp"
-#include "nn/convnet/convnet.hpp"
-#include "nn/network.hpp"
+#include "firmware_like/nn/arch.hpp"
+#include "firmware_like/nn/convnet/convnet.hpp"
+#include "firmware_like/nn/network.hpp"
 
 namespace bcnav::fw::nn {
 

@@ -1,5 +1,5 @@
 // The configurations built into the library; see network_impl.hpp for the definition.
-#include "nn/network_impl.hpp"
+#include "firmware_like/nn/network_impl.hpp"
 
 namespace bcnav::fw::nn {
 

@@ -14,13 +14,13 @@
 #include <span>
 #include <string>
 
-#include "nn/arch.hpp"
-#include "nn/arena.hpp"
-#include "nn/cpu_features.hpp"
-#include "nn/int8/int8_network.hpp"
-#include "nn/kernels/float_kernels.hpp"
-#include "nn/thread_pool.hpp"
-#include "nn/weights_file.hpp"
+#include "firmware_like/nn/arch.hpp"
+#include "firmware_like/nn/arena.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
+#include "firmware_like/nn/int8/int8_network.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/thread_pool.hpp"
+#include "firmware_like/nn/weights_file.hpp"
 
 namespace bcnav::fw::nn {
 

@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "nn/network.hpp"
-#include "nn/rng.hpp"
+#include "firmware_like/nn/network.hpp"
+#include "firmware_like/nn/rng.hpp"
 
 namespace bcnav::fw::nn {
 

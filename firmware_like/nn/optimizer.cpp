@@ -1,4 +1,4 @@
-#include "nn/optimizer.hpp"
+#include "firmware_like/nn/optimizer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -46,7 +46,8 @@ std::optional<LrSchedule> parse_lr_schedule(std::string_view text) {
 }
 
 std::string check(const OptimizerConfig& c) {
-  if (!(c.learning_rate > 0.0f && c.learning_rate <= 1.0f)) return "learning rate must be in (0, 1]";
+  if (!(c.learning_rate > 0.0f && c.learning_rate <= 1.0f))
+    return "learning rate must be in (0, 1]";
   if (!(c.momentum >= 0.0f && c.momentum < 1.0f)) return "momentum must be in [0, 1)";
   if (!(c.beta1 >= 0.0f && c.beta1 < 1.0f) || !(c.beta2 >= 0.0f && c.beta2 < 1.0f)) {
     return "Adam's betas must be in [0, 1)";
@@ -65,13 +66,14 @@ std::string check(const OptimizerConfig& c) {
 
 std::string describe(const OptimizerConfig& c) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%s lr %g (%s%s%s), weight decay %g, %s", to_string(c.kind),
-                static_cast<double>(c.learning_rate), to_string(c.schedule),
-                c.schedule == LrSchedule::kConstant ? "" : (" over " + std::to_string(c.total_steps)).c_str(),
-                c.warmup_steps ? (", warm-up " + std::to_string(c.warmup_steps)).c_str() : "",
-                static_cast<double>(c.weight_decay),
-                c.ema > 0.0f ? ("weights averaged (decay " + std::to_string(c.ema) + ")").c_str()
-                             : "no weight averaging");
+  std::snprintf(
+      buf, sizeof buf, "%s lr %g (%s%s%s), weight decay %g, %s", to_string(c.kind),
+      static_cast<double>(c.learning_rate), to_string(c.schedule),
+      c.schedule == LrSchedule::kConstant ? "" : (" over " + std::to_string(c.total_steps)).c_str(),
+      c.warmup_steps ? (", warm-up " + std::to_string(c.warmup_steps)).c_str() : "",
+      static_cast<double>(c.weight_decay),
+      c.ema > 0.0f ? ("weights averaged (decay " + std::to_string(c.ema) + ")").c_str()
+                   : "no weight averaging");
   return buf;
 }
 

@@ -24,14 +24,14 @@ std::optional<LrSchedule> parse_lr_schedule(std::string_view text);
 struct OptimizerConfig {
   OptimizerKind kind = OptimizerKind::kAdamW;
   float learning_rate = 1e-3f;
-  float momentum = 0.9f;  // SGD's Nesterov momentum
+  float momentum = 0.9f;                                // SGD's Nesterov momentum
   float beta1 = 0.9f, beta2 = 0.999f, epsilon = 1e-8f;  // Adam
   float weight_decay = 0.0f;  // AdamW: decoupled; SGD and Adam: added to the gradient (L2)
   LrSchedule schedule = LrSchedule::kConstant;
-  std::uint64_t total_steps = 0;  // cosine and step: the steps over which the rate falls
+  std::uint64_t total_steps = 0;   // cosine and step: the steps over which the rate falls
   std::uint64_t warmup_steps = 0;  // linear ramp from 0 over this many steps
-  float final_lr_ratio = 0.05f;   // cosine ends at (and step falls to) this share of the rate
-  float ema = 0.0f;               // weight averaging decay per step (e.g. 0.998); 0 = off
+  float final_lr_ratio = 0.05f;    // cosine ends at (and step falls to) this share of the rate
+  float ema = 0.0f;                // weight averaging decay per step (e.g. 0.998); 0 = off
 };
 
 // Empty when usable, else what is wrong (for command-line checks).

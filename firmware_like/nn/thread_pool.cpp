@@ -1,4 +1,4 @@
-#include "nn/thread_pool.hpp"
+#include "firmware_like/nn/thread_pool.hpp"
 
 namespace bcnav::fw::nn {
 

@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
 
 namespace bcnav::fw::nn {
 

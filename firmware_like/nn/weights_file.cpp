@@ -1,4 +1,4 @@
-#include "nn/weights_file.hpp"
+#include "firmware_like/nn/weights_file.hpp"
 
 #include <array>
 #include <bit>

@@ -25,7 +25,7 @@
 #include <span>
 #include <string>
 
-#include "nn/arch.hpp"
+#include "firmware_like/nn/arch.hpp"
 
 namespace bcnav::fw::nn {
 

@@ -1,4 +1,6 @@
-// The host's steady clock, for the boards (the only code that may read it).
+// The host's steady clock: for the boards, the simulation's node, the tools and the learner
+// thread's bookkeeping (the staleness of published weights). The control loop's time is
+// hal::Clock's, never this.
 #pragma once
 
 #include <time.h>

@@ -27,12 +27,20 @@ inline void install_stop_signals() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-inline bool stop_requested() { return detail::g_stop_requested.load(); }
+inline bool stop_requested() {
+  return detail::g_stop_requested.load();
+}
 // The flag itself, for loops that take a stop flag (sim::Node::run, the controller's wait).
-inline std::atomic<bool>& stop_flag() { return detail::g_stop_requested; }
+inline std::atomic<bool>& stop_flag() {
+  return detail::g_stop_requested;
+}
 // The signal that asked to stop (SIGINT, SIGTERM), 0 if none.
-inline int stop_signal() { return detail::g_stop_signal.load(); }
+inline int stop_signal() {
+  return detail::g_stop_signal.load();
+}
 // Tests and tools that drive a stop themselves.
-inline void request_stop() { detail::g_stop_requested.store(true); }
+inline void request_stop() {
+  detail::g_stop_requested.store(true);
+}
 
 }  // namespace bcnav::hal

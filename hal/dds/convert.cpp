@@ -4,10 +4,29 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <type_traits>
+#include <utility>
 
 namespace bcnav::hal::dds {
 
 namespace {
+
+// The HAL's buffers (hal/types.hpp) are sized by the wire's bounds, without including the wire:
+// here, where the two meet, the compiler holds them to it - the IDL's constants and the
+// generated members that the conversions below copy into and out of.
+template <class Member>
+constexpr std::size_t extent_of = std::tuple_size_v<std::remove_cvref_t<Member>>;
+
+static_assert(kMaxRays == msg::LASER_SCAN_MAX_RAYS);
+static_assert(kMaxRays == extent_of<decltype(std::declval<msg::LaserScan&>().ranges_m())>);
+static_assert(kMaxImageBytes == msg::CAMERA_MAX_BYTES);
+static_assert(kMaxImageBytes == extent_of<decltype(std::declval<msg::CameraFrame&>().data())>);
+static_assert(kMaxCells == msg::MAX_CELLS);
+static_assert(kMaxCells == extent_of<decltype(std::declval<msg::Activations&>().predicted())>);
+static_assert(kMaxCells == extent_of<decltype(std::declval<msg::Activations&>().target())>);
+static_assert(kMaxStages ==
+              extent_of<decltype(std::declval<msg::ControllerStatus&>().stage_calls())>);
 
 template <std::size_t N, class FixedString>
 void copy_cstr(const std::array<char, N>& in, FixedString& out) {
@@ -77,7 +96,6 @@ void to_wire(const DriveCommand& in, std::uint64_t answers_tick, std::uint32_t s
 }
 
 void to_wire(const ActivationsData& in, msg::Activations& out) {
-  static_assert(kMaxCells == msg::MAX_CELLS);
   out.header().stamp_ns(in.stamp_ns);
   std::copy(in.predicted.begin(), in.predicted.end(), out.predicted().begin());
   std::copy(in.target.begin(), in.target.end(), out.target().begin());

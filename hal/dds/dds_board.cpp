@@ -9,20 +9,17 @@
 #include <random>
 #include <thread>
 
-#include "bcnav_msgs/SimTickPubSubTypes.h"
 #include "hal/common/clocks.hpp"
 #include "hal/common/latest.hpp"
 #include "hal/common/mailbox_drivers.hpp"
+#include "hal/dds/answer_repeat.hpp"
 #include "hal/dds/convert.hpp"
 #include "hal/dds/tick_gate.hpp"
-#include "wire/participant.hpp"
+#include "idl/wire/endpoints.hpp"
 
 namespace bcnav::hal::dds {
 
 namespace {
-
-using wire::TopicId;
-using SampleInfo = wire::dds::SampleInfo;
 
 constexpr std::size_t kMaxThreadIds = 8;
 
@@ -117,8 +114,6 @@ struct DdsBoard::Impl {
         session(o.session != 0 ? o.session : random_session()),
         lockstep_clock(o.lockstep_patience) {}
 
-  struct Wire;
-
   TopicState& topic(SensorTopic t) { return topics[index(t)]; }
 
   // After a sample is readable: tell the gate; the release happens under the gate's mutex so
@@ -176,13 +171,10 @@ struct DdsBoard::Impl {
     std::lock_guard lock(gate_mutex);
     if (auto r = gate.on_tick(info)) {
       lockstep_clock.reached(r->stamp_ns, r->tick, r->period_ns);
-    } else if (gate.reached_tick() == t.tick()) {
-      // The simulation resends a tick only when no answer reached it: a command written before
-      // its drive reader had matched our writer is lost for good (volatile). The controller
-      // answers each tick once, so the sender repeats that answer.
-      resend_tick.store(t.tick(), std::memory_order_relaxed);
-      wake.notify();
     }
+    // The controller answers each tick once; when the simulation shows it never got the
+    // answer, the sender writes it again.
+    if (answer_repeat.on_sim_tick(t.session(), t.tick())) wake.notify();
   }
 
   void send_loop();
@@ -207,8 +199,9 @@ struct DdsBoard::Impl {
 
   RealtimeClock realtime_clock;
   LockstepClock lockstep_clock;
-  mutable std::mutex gate_mutex;
-  TickGate gate;  // under gate_mutex
+  mutable std::mutex gate_mutex;  // the lockstep rules' state: gate and answer_repeat
+  TickGate gate;
+  AnswerRepeat answer_repeat;  // SimTicks from the clock listener, answers from the sender
   std::atomic<std::uint64_t> ticks_ignored{0};
   std::atomic<std::uint32_t> sim_session{0};
 
@@ -222,47 +215,18 @@ struct DdsBoard::Impl {
 
   std::atomic<std::uint64_t> drive_sent{0};
   std::atomic<std::uint64_t> drive_resent{0};
-  static constexpr std::uint64_t kNoResend = ~std::uint64_t{0};
-  std::atomic<std::uint64_t> resend_tick{kNoResend};  // a listener asks the sender to repeat
   // Sender thread only: the newest command sent, and the tick it answers.
   DriveCommand last_drive;
-  std::optional<std::uint64_t> last_answers;
+  std::uint64_t last_answers = 0;
   std::atomic<std::uint64_t> activations_sent{0};
   std::atomic<std::uint64_t> status_sent{0};
   std::atomic<std::uint64_t> failed_writes{0};
 
-  std::unique_ptr<Wire> wire;  // created last, destroyed first: listeners use everything above
+  // Created last, destroyed first: its listeners use everything above.
+  std::unique_ptr<wire::ControllerEndpoints> wire;
   std::atomic<bool> stopping{false};
   std::once_flag stop_once;
   std::thread sender;
-};
-
-struct DdsBoard::Impl::Wire {
-  explicit Wire(Impl& b)
-      : participant({.domain = b.options.domain, .name = b.options.participant_name}),
-        drive(participant, TopicId::kDrive),
-        activations(participant, TopicId::kActivations),
-        status(participant, TopicId::kStatus),
-        scan(participant, TopicId::kScan,
-             [&b](const msg::LaserScan& s, const SampleInfo&) { b.on_scan(s); }),
-        camera(participant, TopicId::kCamera,
-               [&b](const msg::CameraFrame& f, const SampleInfo&) { b.on_camera(f); }),
-        pose(participant, TopicId::kPose,
-             [&b](const msg::Pose2D& p, const SampleInfo&) { b.on_pose(p); }),
-        contact(participant, TopicId::kContact,
-                [&b](const msg::Contact& c, const SampleInfo&) { b.on_contact(c); }),
-        clock(participant, TopicId::kClock,
-              [&b](const msg::SimTick& t, const SampleInfo&) { b.on_tick(t); }) {}
-
-  wire::Participant participant;
-  wire::Writer<msg::DriveCommandPubSubType> drive;
-  wire::Writer<msg::ActivationsPubSubType> activations;
-  wire::Writer<msg::ControllerStatusPubSubType> status;
-  wire::Reader<msg::LaserScanPubSubType> scan;
-  wire::Reader<msg::CameraFramePubSubType> camera;
-  wire::Reader<msg::Pose2DPubSubType> pose;
-  wire::Reader<msg::ContactPubSubType> contact;
-  wire::Reader<msg::SimTickPubSubType> clock;
 };
 
 void DdsBoard::Impl::send_pending() {
@@ -277,23 +241,33 @@ void DdsBoard::Impl::send_pending() {
       const std::int64_t period = lockstep_clock.period_ns();
       if (period > 0 && c.stamp_ns >= 0) answers = static_cast<std::uint64_t>(c.stamp_ns / period);
     }
+    if (options.lockstep) {
+      std::lock_guard lock(gate_mutex);
+      answer_repeat.on_answer_written(answers);
+    }
     count(wire->drive.publish([&](msg::DriveCommand& m) { to_wire(c, answers, session, m); }),
           drive_sent);
     last_drive = c;
     last_answers = answers;
   }
-  const std::uint64_t again = resend_tick.exchange(kNoResend, std::memory_order_relaxed);
-  if (again != kNoResend && last_answers == again) {
-    count(wire->drive.publish([&](msg::DriveCommand& m) { to_wire(last_drive, again, session, m); }),
+  bool repeat = false;
+  if (options.lockstep) {
+    std::lock_guard lock(gate_mutex);
+    repeat = answer_repeat.take_due();  // due only once an answer was written: last_drive's
+  }
+  if (repeat) {
+    count(wire->drive.publish(
+              [&](msg::DriveCommand& m) { to_wire(last_drive, last_answers, session, m); }),
           drive_resent);
   }
   if (activations_out.acquire()) {
     const ActivationsData& a = activations_out.front();
-    count(wire->activations.publish([&](msg::Activations& m) { to_wire(a, m); }), activations_sent);
+    count(wire->activations->publish([&](msg::Activations& m) { to_wire(a, m); }),
+          activations_sent);
   }
   if (status_out.acquire()) {
     const StatusData& s = status_out.front();
-    count(wire->status.publish([&](msg::ControllerStatus& m) { to_wire(s, m); }), status_sent);
+    count(wire->status->publish([&](msg::ControllerStatus& m) { to_wire(s, m); }), status_sent);
   }
 }
 
@@ -315,9 +289,18 @@ void DdsBoard::Impl::send_loop() {
 }
 
 DdsBoard::DdsBoard(const DdsBoardOptions& options) : impl_(std::make_unique<Impl>(options)) {
-  impl_->wire = std::make_unique<Impl::Wire>(*impl_);
-  impl_->link.watch(&impl_->wire->scan, &impl_->wire->clock);
-  impl_->sender = std::thread([impl = impl_.get()] { impl->send_loop(); });
+  Impl& b = *impl_;
+  b.wire = std::make_unique<wire::ControllerEndpoints>(
+      wire::ControllerEndpoints::Options{
+          .participant = {.domain = options.domain, .name = options.participant_name}},
+      wire::ControllerEndpoints::Handlers{
+          .on_scan = [&b](const msg::LaserScan& s) { b.on_scan(s); },
+          .on_camera = [&b](const msg::CameraFrame& f) { b.on_camera(f); },
+          .on_pose = [&b](const msg::Pose2D& p) { b.on_pose(p); },
+          .on_contact = [&b](const msg::Contact& c) { b.on_contact(c); },
+          .on_tick = [&b](const msg::SimTick& t) { b.on_tick(t); }});
+  b.link.watch(&b.wire->scan, &b.wire->clock);
+  b.sender = std::thread([&b] { b.send_loop(); });
 }
 
 DdsBoard::~DdsBoard() {

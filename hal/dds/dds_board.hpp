@@ -56,7 +56,8 @@ struct DdsBoardStats {
   std::uint32_t sim_session = 0;       // the newest SimTick session
 
   std::uint64_t drive_sent = 0;
-  std::uint64_t drive_resent = 0;  // answers sent again for a repeated, already answered tick
+  // Answers sent again: their tick came back twice after them (hal/dds/answer_repeat.hpp).
+  std::uint64_t drive_resent = 0;
   std::uint64_t activations_sent = 0;
   std::uint64_t status_sent = 0;
   std::uint64_t failed_writes = 0;

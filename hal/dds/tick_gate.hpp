@@ -55,8 +55,8 @@ class TickGate {
   std::optional<TickRelease> on_sample(GateStream stream, std::int64_t stamp_ns);
   std::optional<TickRelease> on_tick(const TickInfo& tick);
   const TickGateCounters& counters() const { return counters_; }
-  // The newest tick released to the controller, if any. A SimTick repeating it means the
-  // simulation never got the answer: the board sends the answer again.
+  // The newest tick released to the controller, if any. Whether a SimTick repeating it
+  // calls for the answer again is answer_repeat.hpp's rule.
   std::optional<std::uint64_t> reached_tick() const { return reached_tick_; }
 
  private:

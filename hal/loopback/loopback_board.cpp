@@ -8,7 +8,7 @@
 
 #include "hal/common/clocks.hpp"
 #include "hal/common/mailbox_drivers.hpp"
-#include "simulation/simulation.hpp"
+#include "sim_backend/simulation/simulation.hpp"
 
 namespace bcnav::hal::loopback {
 
@@ -18,6 +18,16 @@ class AlwaysConnected final : public Link {
  public:
   LinkState state() override { return LinkState::kConnected; }
 };
+
+sim::SimConfig sim_config(const LoopbackBoardOptions& o) {
+  sim::SimConfig config;
+  config.world = o.world;
+  config.spawn = o.spawn;
+  config.seed = o.seed;
+  if (o.camera_width > 0) config.camera.width = o.camera_width;
+  if (o.camera_height > 0) config.camera.height = o.camera_height;
+  return config;
+}
 
 }  // namespace
 
@@ -178,6 +188,9 @@ struct LoopbackBoard::Impl {
 
   std::thread thread;  // last: starts after everything above exists
 };
+
+LoopbackBoard::LoopbackBoard(const LoopbackBoardOptions& options)
+    : LoopbackBoard(sim_config(options), options.patience) {}
 
 LoopbackBoard::LoopbackBoard(const sim::SimConfig& config, std::chrono::milliseconds patience)
     : impl_(std::make_unique<Impl>(config, patience)) {}

@@ -36,6 +36,21 @@ struct InjectedFaults {
   std::atomic<std::uint64_t> until_tick{~std::uint64_t{0}};
 };
 
+// How long, by default, the control thread waits for a tick, and the simulation for an
+// answer, before reporting a time-out.
+inline constexpr std::chrono::milliseconds kDefaultPatience{2000};
+
+// What bcnav-controller sets (--world, --spawn, --sim-seed, --lockstep-patience, and the
+// camera's image size, which its network decides), without the simulation's headers.
+struct LoopbackBoardOptions {
+  std::string world;       // built-in name or file; empty: the default world
+  int spawn = 0;           // index into the world's spawn poses
+  std::uint32_t seed = 1;  // the simulation's (sensor noise)
+  int camera_width = 0;    // pixels; 0: the simulation's default
+  int camera_height = 0;
+  std::chrono::milliseconds patience = kDefaultPatience;
+};
+
 struct LoopbackStats {
   std::uint64_t ticks = 0;     // periods advanced
   std::uint32_t contacts = 0;  // contacts begun
@@ -44,10 +59,11 @@ struct LoopbackStats {
 
 class LoopbackBoard {
  public:
-  // patience: how long the control thread waits for a tick, and the simulation for an
-  // answer, before reporting a time-out.
+  explicit LoopbackBoard(const LoopbackBoardOptions& options);
+  // The whole simulation's configuration, for tests and benchmarks that set more than the
+  // options do. patience: as LoopbackBoardOptions::patience.
   explicit LoopbackBoard(const sim::SimConfig& config,
-                         std::chrono::milliseconds patience = std::chrono::milliseconds(2000));
+                         std::chrono::milliseconds patience = kDefaultPatience);
   ~LoopbackBoard();
   LoopbackBoard(const LoopbackBoard&) = delete;
   LoopbackBoard& operator=(const LoopbackBoard&) = delete;

@@ -10,7 +10,6 @@ add_library(bcnav_replay_core STATIC
   drive_compare.cpp   # recorded vs replayed drive commands
   log_time_order.cpp  # any source read back in log-time order (timed replay)
   replay_timeline.cpp) # log time or stamps -> the timed replay's time line
-target_include_directories(bcnav_replay_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bcnav_replay_core PUBLIC bcnav_msgs PRIVATE bcnav_mcap)
 bcnav_project_target(bcnav_replay_core)
 

@@ -12,7 +12,7 @@
 
 #include "hal/replay/message_source.hpp"
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 // Decodes `m` into `out`; throws ReplayError naming the source, topic, message index and what
 // is wrong. PubSubType is e.g. msg::LaserScanPubSubType (one instance per decoder, reused).
@@ -47,4 +47,4 @@ void decode_cdr(PubSubType& type, const std::string& source, const RecordedMessa
   if (!ok) fail(std::string("truncated: too few bytes for a ") + type.getName());
 }
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <cstring>
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 namespace {
 
@@ -104,4 +104,4 @@ ReplayReport DriveComparator::finish() {
   return report_;
 }
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

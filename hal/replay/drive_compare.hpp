@@ -13,7 +13,7 @@
 #include <set>
 #include <string>
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 struct DriveValues {
   double linear_mps = 0.0;
@@ -66,4 +66,4 @@ class DriveComparator {
   std::set<std::uint64_t> replayed_seen_;          // ticks the controller answered
 };
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

@@ -4,7 +4,7 @@
 #include <map>
 #include <utility>
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 namespace {
 
@@ -58,4 +58,4 @@ void LogTimeOrder::read(const std::function<bool(const RecordedMessage&)>& on_me
   while (go_on && !window.empty()) release(window.begin());
 }
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

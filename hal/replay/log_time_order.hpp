@@ -16,11 +16,12 @@
 
 #include "hal/replay/message_source.hpp"
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 class LogTimeOrder final : public MessageSource {
  public:
-  LogTimeOrder(MessageSource& inner, std::uint64_t window_ns) : inner_(inner), window_ns_(window_ns) {}
+  LogTimeOrder(MessageSource& inner, std::uint64_t window_ns)
+      : inner_(inner), window_ns_(window_ns) {}
 
   const std::string& name() const override { return inner_.name(); }
   void read(const std::function<bool(const RecordedMessage&)>& on_message) override;
@@ -35,4 +36,4 @@ class LogTimeOrder final : public MessageSource {
   std::uint64_t late_ = 0;
 };
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

@@ -1,8 +1,8 @@
 #include "hal/replay/mcap_source.hpp"
 
-#include "mcap/mcap.hpp"
+#include "idl/mcap/mcap.hpp"
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 McapSource::McapSource(std::string path) : path_(std::move(path)) {
   try {
@@ -43,4 +43,4 @@ std::vector<SourceDamage> McapSource::damage() const {
   return out;
 }
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

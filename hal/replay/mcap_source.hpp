@@ -11,7 +11,7 @@ namespace bcnav::mcap {
 class Reader;
 }
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 class McapSource final : public MessageSource {
  public:
@@ -29,4 +29,4 @@ class McapSource final : public MessageSource {
   std::unique_ptr<mcap::Reader> reader_;
 };
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

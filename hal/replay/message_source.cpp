@@ -1,6 +1,6 @@
 #include "hal/replay/message_source.hpp"
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 void MemorySource::add(std::string topic, std::string type_name, std::uint64_t log_time_ns,
                        std::uint64_t publish_time_ns, std::vector<std::uint8_t> cdr) {
@@ -16,4 +16,4 @@ void MemorySource::read(const std::function<bool(const RecordedMessage&)>& on_me
   }
 }
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

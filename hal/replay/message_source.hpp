@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 // A recording that cannot be replayed as asked: the message names the file, the topic and the
 // message index (or byte offset) where the problem is.
@@ -77,4 +77,4 @@ class MemorySource final : public MessageSource {
   std::vector<SourceDamage> damage_;
 };
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

@@ -16,8 +16,6 @@
 
 namespace bcnav::hal::replay {
 
-namespace core = bcnav::replay;
-
 namespace {
 
 // The controller hears its robot as long as the recording lasts.
@@ -39,7 +37,7 @@ class CountingTelemetry final : public Telemetry {
 
 struct Answer {
   std::uint64_t tick = 0;
-  core::DriveValues values;
+  DriveValues values;
 };
 
 // The control thread's commands to the reader thread: a fixed ring under a mutex (a short,
@@ -95,9 +93,9 @@ class ReplayDrive final : public Drive {
   ReplayDrive(LockstepClock& clock, AnswerBox& box) : clock_(clock), box_(box) {}
   void write(const DriveCommand& c) override {
     // Lockstep: a command answers the tick the clock stands at, as the DDS board's does.
-    box_.put(Answer{clock_.tick(), core::DriveValues{c.linear_mps, c.angular_rps,
-                                                     static_cast<std::uint8_t>(
-                                                         c.stop ? msg::DRIVE_FLAG_STOP : 0)}});
+    box_.put(Answer{clock_.tick(),
+                    DriveValues{c.linear_mps, c.angular_rps,
+                                static_cast<std::uint8_t>(c.stop ? msg::DRIVE_FLAG_STOP : 0)}});
   }
 
  private:
@@ -107,11 +105,11 @@ class ReplayDrive final : public Drive {
 
 }  // namespace
 
-struct ReplayBoard::Impl final : core::TickSink {
-  Impl(std::unique_ptr<core::MessageSource> s, const ReplayBoardOptions& o)
+struct ReplayBoard::Impl final : TickSink {
+  Impl(std::unique_ptr<MessageSource> s, const ReplayBoardOptions& o)
       : source(std::move(s)), clock(o.patience), assembler(source->name(), *this) {}
 
-  bool on_tick(const core::AssembledTick& t) override {
+  bool on_tick(const AssembledTick& t) override {
     if (stopping.load(std::memory_order_acquire)) return false;
     if (t.scan != nullptr) {
       dds::to_hal(*t.scan, scan.back());
@@ -152,14 +150,13 @@ struct ReplayBoard::Impl final : core::TickSink {
 
   void on_recorded_drive(const msg::DriveCommand& c) override {
     std::lock_guard lock(compare_mutex);
-    comparator.recorded(c.answers_tick(),
-                        core::DriveValues{c.linear_mps(), c.angular_rps(), c.flags()});
+    comparator.recorded(c.answers_tick(), DriveValues{c.linear_mps(), c.angular_rps(), c.flags()});
   }
 
   void run() {
     pthread_setname_np(pthread_self(), "bcnav-replay");
     try {
-      source->read([this](const core::RecordedMessage& m) { return assembler.add(m); });
+      source->read([this](const RecordedMessage& m) { return assembler.add(m); });
       if (!stopping.load(std::memory_order_acquire)) {
         assembler.finish();
         // Answers to the last tick written after it was released, before the clock stops.
@@ -179,7 +176,7 @@ struct ReplayBoard::Impl final : core::TickSink {
     clock.request_stop();
   }
 
-  std::unique_ptr<core::MessageSource> source;
+  std::unique_ptr<MessageSource> source;
   LockstepClock clock;
 
   // Sensor hand-overs: the reader thread produces, the control thread consumes.
@@ -199,9 +196,9 @@ struct ReplayBoard::Impl final : core::TickSink {
   ReplayLink link;
 
   std::mutex compare_mutex;
-  core::DriveComparator comparator;  // under compare_mutex
+  DriveComparator comparator;        // under compare_mutex
   std::optional<std::string> error;  // under compare_mutex
-  core::TickAssembler assembler;     // reader thread only
+  TickAssembler assembler;           // reader thread only
   std::atomic<bool> stopping{false};
   bool finished = false;  // written by the reader thread before it ends
   std::once_flag stop_once;
@@ -209,8 +206,7 @@ struct ReplayBoard::Impl final : core::TickSink {
   std::optional<ReplayBoardResult> result;  // once computed (the comparator finishes once)
 };
 
-ReplayBoard::ReplayBoard(std::unique_ptr<core::MessageSource> source,
-                         const ReplayBoardOptions& options)
+ReplayBoard::ReplayBoard(std::unique_ptr<MessageSource> source, const ReplayBoardOptions& options)
     : impl_(std::make_unique<Impl>(std::move(source), options)) {
   impl_->reader = std::thread([impl = impl_.get()] { impl->run(); });
 }
@@ -247,7 +243,7 @@ ReplayBoardResult ReplayBoard::result() {
   }
   r.finished = b.finished;
   r.damage = b.source->damage();
-  const core::AssemblerCounters& c = b.assembler.counters();
+  const AssemblerCounters& c = b.assembler.counters();
   r.messages = c.messages;
   r.repeated_ticks = c.repeated;
   r.incomplete_ticks = c.incomplete;

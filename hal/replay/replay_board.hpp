@@ -32,10 +32,10 @@ struct ReplayBoardOptions {
 };
 
 struct ReplayBoardResult {
-  bcnav::replay::ReplayReport report;
+  ReplayReport report;
   bool finished = false;             // the whole recording was replayed
   std::optional<std::string> error;  // why the replay stopped early (names file, topic, where)
-  std::vector<bcnav::replay::SourceDamage> damage;
+  std::vector<SourceDamage> damage;
   std::uint64_t messages = 0;
   std::uint64_t repeated_ticks = 0;
   std::uint64_t incomplete_ticks = 0;
@@ -47,8 +47,7 @@ struct ReplayBoardResult {
 class ReplayBoard {
  public:
   // Starts the reader thread at once; the first tick is released as soon as it is read.
-  ReplayBoard(std::unique_ptr<bcnav::replay::MessageSource> source,
-              const ReplayBoardOptions& options = {});
+  ReplayBoard(std::unique_ptr<MessageSource> source, const ReplayBoardOptions& options = {});
   ~ReplayBoard();
   ReplayBoard(const ReplayBoard&) = delete;
   ReplayBoard& operator=(const ReplayBoard&) = delete;

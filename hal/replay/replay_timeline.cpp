@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 std::optional<ReplayClock> parse_replay_clock(std::string_view name) {
   if (name == "log") return ReplayClock::kLog;
@@ -26,4 +26,4 @@ std::int64_t ReplayTimeline::offset_ns(std::int64_t t_ns) {
   return std::max<std::int64_t>(0, base_ns_ + (t_ns - origin_ns_));
 }
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

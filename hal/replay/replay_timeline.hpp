@@ -13,7 +13,7 @@
 #include <optional>
 #include <string_view>
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 enum class ReplayClock { kLog, kStamp };
 
@@ -42,4 +42,4 @@ class ReplayTimeline {
   std::uint64_t restarts_ = 0;
 };
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

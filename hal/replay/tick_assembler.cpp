@@ -5,7 +5,7 @@
 
 #include "hal/replay/cdr_decode.hpp"
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 namespace {
 
@@ -245,4 +245,4 @@ bool TickAssembler::finish() {
   return !stopped_;
 }
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

@@ -37,7 +37,7 @@
 #include "bcnav_msgs/SimTickPubSubTypes.h"
 #include "hal/replay/message_source.hpp"
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 
 // In the order of the SimTick.published bits (PUBLISHED_SCAN = 1 << kScan, ...).
 enum Stream : std::uint8_t { kScan = 0, kPose, kCamera, kContact };
@@ -107,4 +107,4 @@ class TickAssembler {
   bool stopped_ = false;
 };
 
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

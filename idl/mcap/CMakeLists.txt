@@ -17,7 +17,6 @@ set(BCNAV_MCAP_SOURCES
 
 add_library(bcnav_mcap STATIC ${BCNAV_MCAP_SOURCES})
 # Consumers include "mcap/mcap.hpp".
-target_include_directories(bcnav_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(bcnav_mcap PRIVATE PkgConfig::BCNAV_ZSTD PkgConfig::BCNAV_LZ4 ZLIB::ZLIB)
 set_target_properties(bcnav_mcap PROPERTIES POSITION_INDEPENDENT_CODE ON)
 bcnav_project_target(bcnav_mcap)

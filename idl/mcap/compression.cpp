@@ -1,5 +1,5 @@
 // zstd and lz4-frame compression of MCAP chunks.
-#include "mcap/compression.hpp"
+#include "idl/mcap/compression.hpp"
 
 #include <lz4frame.h>
 #include <zstd.h>

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "mcap/mcap.hpp"
-#include "mcap/records.hpp"
+#include "idl/mcap/mcap.hpp"
+#include "idl/mcap/records.hpp"
 
 struct ZSTD_CCtx_s;
 struct ZSTD_DCtx_s;

@@ -46,7 +46,7 @@ class Error : public std::runtime_error {
 };
 
 enum class Compression : std::uint8_t { kNone, kZstd, kLz4 };
-std::string_view name_of(Compression c);                            // "none", "zstd", "lz4"
+std::string_view name_of(Compression c);                           // "none", "zstd", "lz4"
 std::optional<Compression> parse_compression(std::string_view s);  // the same names
 
 struct Schema {
@@ -72,8 +72,8 @@ struct Metadata {
 struct MessageView {
   std::uint16_t channel_id = 0;
   std::uint32_t sequence = 0;
-  std::uint64_t log_time_ns = 0;      // when the recorder received it
-  std::uint64_t publish_time_ns = 0;  // the writer's source timestamp
+  std::uint64_t log_time_ns = 0;       // when the recorder received it
+  std::uint64_t publish_time_ns = 0;   // the writer's source timestamp
   std::span<const std::uint8_t> data;  // valid only during the callback
 };
 
@@ -131,10 +131,10 @@ struct Summary {
   std::vector<Schema> schemas;
   std::vector<ChannelSummary> channels;  // by channel id
   std::uint64_t messages = 0;
-  std::uint64_t chunks = 0;  // read whole and valid
+  std::uint64_t chunks = 0;                                    // read whole and valid
   std::map<std::string, std::uint64_t> chunks_by_compression;  // "zstd", "lz4", "none"
-  std::uint64_t chunk_bytes_compressed = 0;    // as stored
-  std::uint64_t chunk_bytes_uncompressed = 0;  // after decompression
+  std::uint64_t chunk_bytes_compressed = 0;                    // as stored
+  std::uint64_t chunk_bytes_uncompressed = 0;                  // after decompression
   std::uint64_t start_ns = 0;
   std::uint64_t end_ns = 0;
   bool finished = false;  // footer and summary section present and consistent
@@ -143,7 +143,7 @@ struct Summary {
 
 class Reader {
  public:
-  explicit Reader(const std::string& path);           // throws Error (missing, empty, not MCAP)
+  explicit Reader(const std::string& path);          // throws Error (missing, empty, not MCAP)
   explicit Reader(std::vector<std::uint8_t> bytes);  // the same checks, for tests and fuzzing
   ~Reader();
   Reader(Reader&&) noexcept;

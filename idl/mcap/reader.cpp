@@ -9,10 +9,10 @@
 #include <algorithm>
 #include <set>
 
-#include "mcap/compression.hpp"
-#include "mcap/mcap.hpp"
-#include "mcap/records.hpp"
-#include "mcap/source.hpp"
+#include "idl/mcap/compression.hpp"
+#include "idl/mcap/mcap.hpp"
+#include "idl/mcap/records.hpp"
+#include "idl/mcap/source.hpp"
 
 namespace bcnav::mcap {
 
@@ -37,10 +37,10 @@ struct ChunkIndexEntry {
 
 // What the summary section says, for the cross-checks.
 struct SummaryInfo {
-  bool footer = false;          // a well-formed footer and closing magic
-  bool present = false;         // summary section present and readable
+  bool footer = false;   // a well-formed footer and closing magic
+  bool present = false;  // summary section present and readable
   bool crc_ok = true;
-  std::uint64_t start = 0;      // summary start offset
+  std::uint64_t start = 0;  // summary start offset
   std::optional<std::uint64_t> statistics_at;
   std::uint64_t message_count = 0;
   std::uint32_t chunk_count = 0;
@@ -181,8 +181,8 @@ struct Reader::Impl {
     if (op != static_cast<std::uint8_t>(Op::kFooter) || len != detail::kFooterContent) return;
     summary.footer = true;
     if (start == 0) return;  // a footer without summary: allowed, nothing to check against
-    if (start < 8 || start > footer_at || (offsets_start != 0 &&
-                                           (offsets_start < start || offsets_start > footer_at))) {
+    if (start < 8 || start > footer_at ||
+        (offsets_start != 0 && (offsets_start < start || offsets_start > footer_at))) {
       add_damage(footer_at, "footer: summary offsets " + std::to_string(start) + "/" +
                                 std::to_string(offsets_start) + " outside the file");
       return;
@@ -304,8 +304,8 @@ struct Reader::Impl {
     std::optional<Compression> c =
         compression.empty() ? std::optional(Compression::kNone) : parse_compression(compression);
     if (!c || compression == "none") {
-      add_damage(at, "chunk: unknown compression \"" + compression.substr(0, 32) +
-                         "\"; chunk skipped");
+      add_damage(at,
+                 "chunk: unknown compression \"" + compression.substr(0, 32) + "\"; chunk skipped");
       return false;
     }
     if (usize > kMaxChunkBytes) {
@@ -424,8 +424,8 @@ struct Reader::Impl {
     const std::uint64_t size = src->size();
     std::uint64_t pos = detail::kMagic.size();
     std::uint32_t crc = detail::crc32_of(detail::kMagic);
-    bool crc_valid = true;   // false once a resync skipped bytes
-    bool closed = false;     // DataEnd (or a footer) reached
+    bool crc_valid = true;  // false once a resync skipped bytes
+    bool closed = false;    // DataEnd (or a footer) reached
     detail::Bytes head;
     // The last good chunk's messages per channel, to check the MessageIndex records after it.
     std::optional<std::map<std::uint16_t, std::uint64_t>> last_chunk;
@@ -440,8 +440,9 @@ struct Reader::Impl {
 
     while (!stopped) {
       if (pos == size) {
-        add_damage(pos, "file ends without DataEnd or footer: the recording was not closed "
-                        "(killed writer?)");
+        add_damage(pos,
+                   "file ends without DataEnd or footer: the recording was not closed "
+                   "(killed writer?)");
         break;
       }
       if (size - pos < detail::kRecordHeader) {
@@ -458,8 +459,8 @@ struct Reader::Impl {
                            " runs past the end of the file (" +
                            std::to_string(size - pos - detail::kRecordHeader) + " bytes left)";
         if (auto next = next_indexed_chunk(pos)) {
-          add_damage(pos, what + "; resuming at the next indexed chunk at " +
-                              std::to_string(*next));
+          add_damage(pos,
+                     what + "; resuming at the next indexed chunk at " + std::to_string(*next));
           pos = *next;
           crc_valid = false;
           last_chunk.reset();
@@ -605,8 +606,8 @@ struct Reader::Impl {
     const std::uint64_t at = summary.statistics_at.value_or(summary.start);
     if (summary.statistics_at) {
       if (summary.message_count != messages)
-        add_damage(at, "statistics say " + std::to_string(summary.message_count) +
-                           " messages, " + std::to_string(messages) + " were read");
+        add_damage(at, "statistics say " + std::to_string(summary.message_count) + " messages, " +
+                           std::to_string(messages) + " were read");
       if (summary.chunk_count != chunks)
         add_damage(at, "statistics say " + std::to_string(summary.chunk_count) + " chunks, " +
                            std::to_string(chunks) + " were read");
@@ -614,21 +615,19 @@ struct Reader::Impl {
     if (!summary.chunks.empty() && summary.chunks.size() != summary.chunk_count &&
         summary.statistics_at)
       add_damage(at, "summary has " + std::to_string(summary.chunks.size()) +
-                         " chunk indexes, statistics say " +
-                         std::to_string(summary.chunk_count) + " chunks");
+                         " chunk indexes, statistics say " + std::to_string(summary.chunk_count) +
+                         " chunks");
     for (const Schema& s : summary.schemas) {
       const Schema* mine = find_schema(s.id);
       if (mine == nullptr || !same(*mine, s))
         add_damage(summary.start, "summary schema " + std::to_string(s.id) + " (" +
-                                      s.name.substr(0, 64) +
-                                      ") differs from the data section's");
+                                      s.name.substr(0, 64) + ") differs from the data section's");
     }
     for (const Channel& c : summary.channels) {
       const Channel* mine = find_channel(c.id);
       if (mine == nullptr || !same(*mine, c))
         add_damage(summary.start, "summary channel " + std::to_string(c.id) + " (" +
-                                      c.topic.substr(0, 64) +
-                                      ") differs from the data section's");
+                                      c.topic.substr(0, 64) + ") differs from the data section's");
     }
     return damage.size() == before;
   }
@@ -648,12 +647,24 @@ void Reader::read(const std::function<bool(const MessageView&)>& on_message) {
   impl_->scan(on_message);
 }
 
-const std::vector<Schema>& Reader::schemas() const { return impl_->schemas; }
-const std::vector<Channel>& Reader::channels() const { return impl_->channels; }
-const Channel* Reader::channel(std::uint16_t id) const { return impl_->find_channel(id); }
-const Schema* Reader::schema(std::uint16_t id) const { return impl_->find_schema(id); }
-const std::vector<Damage>& Reader::damage() const { return impl_->damage; }
-const std::vector<Metadata>& Reader::metadata() const { return impl_->metadata; }
+const std::vector<Schema>& Reader::schemas() const {
+  return impl_->schemas;
+}
+const std::vector<Channel>& Reader::channels() const {
+  return impl_->channels;
+}
+const Channel* Reader::channel(std::uint16_t id) const {
+  return impl_->find_channel(id);
+}
+const Schema* Reader::schema(std::uint16_t id) const {
+  return impl_->find_schema(id);
+}
+const std::vector<Damage>& Reader::damage() const {
+  return impl_->damage;
+}
+const std::vector<Metadata>& Reader::metadata() const {
+  return impl_->metadata;
+}
 
 Summary Reader::summarize() {
   std::map<std::uint16_t, ChannelSummary> per;

@@ -1,6 +1,6 @@
 // Field encoding of MCAP records: little-endian integers, uint32-prefixed strings and
 // uint32-byte-length-prefixed maps, and the CRC32 (zlib's polynomial is MCAP's).
-#include "mcap/records.hpp"
+#include "idl/mcap/records.hpp"
 
 #include <zlib.h>
 
@@ -11,10 +11,9 @@ namespace bcnav::mcap::detail {
 
 std::string_view op_name(std::uint8_t op) {
   static constexpr std::string_view kNames[] = {
-      "unknown",    "Header",     "Footer",          "Schema",     "Channel",
-      "Message",    "Chunk",      "MessageIndex",    "ChunkIndex", "Attachment",
-      "AttachmentIndex", "Statistics", "Metadata",   "MetadataIndex", "SummaryOffset",
-      "DataEnd"};
+      "unknown",  "Header",        "Footer",        "Schema",     "Channel",         "Message",
+      "Chunk",    "MessageIndex",  "ChunkIndex",    "Attachment", "AttachmentIndex", "Statistics",
+      "Metadata", "MetadataIndex", "SummaryOffset", "DataEnd"};
   return op < std::size(kNames) ? kNames[op] : kNames[0];
 }
 
@@ -79,7 +78,9 @@ std::span<const std::uint8_t> Decoder::bytes(std::uint64_t n) {
   return b;
 }
 
-std::span<const std::uint8_t> Decoder::rest() { return bytes(remaining()); }
+std::span<const std::uint8_t> Decoder::rest() {
+  return bytes(remaining());
+}
 
 std::string Decoder::str() {
   const auto b = bytes(u32());

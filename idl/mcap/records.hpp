@@ -19,7 +19,7 @@
 namespace bcnav::mcap::detail {
 
 inline constexpr std::array<std::uint8_t, 8> kMagic{0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
-inline constexpr std::size_t kRecordHeader = 9;  // opcode (1) + content length (8)
+inline constexpr std::size_t kRecordHeader = 9;    // opcode (1) + content length (8)
 inline constexpr std::size_t kFooterContent = 20;  // summary start, summary offset start, crc
 
 enum class Op : std::uint8_t {
@@ -120,7 +120,7 @@ class Encoder {
   void u32(std::uint32_t v) { le(v, 4); }
   void u64(std::uint64_t v) { le(v, 8); }
   void bytes(std::span<const std::uint8_t> b) { out_.append(b); }
-  void str(std::string_view s);  // uint32 length prefix
+  void str(std::string_view s);                                  // uint32 length prefix
   void string_map(const std::map<std::string, std::string>& m);  // uint32 byte-length prefix
   // Starts a record: returns where its length goes, for end_record().
   std::size_t begin_record(Op op);

@@ -1,12 +1,12 @@
 // File and memory sources for the reader, and the checks every recording must pass before it
 // is scanned at all: it exists, is not empty and starts with the MCAP magic.
-#include "mcap/source.hpp"
+#include "idl/mcap/source.hpp"
 
 #include <cerrno>
 #include <cstring>
 
-#include "mcap/mcap.hpp"
-#include "mcap/records.hpp"
+#include "idl/mcap/mcap.hpp"
+#include "idl/mcap/records.hpp"
 
 namespace bcnav::mcap::detail {
 

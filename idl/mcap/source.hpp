@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "mcap/records.hpp"
+#include "idl/mcap/records.hpp"
 
 namespace bcnav::mcap::detail {
 

@@ -8,9 +8,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "mcap/compression.hpp"
-#include "mcap/mcap.hpp"
-#include "mcap/records.hpp"
+#include "idl/mcap/compression.hpp"
+#include "idl/mcap/mcap.hpp"
+#include "idl/mcap/records.hpp"
 
 namespace bcnav::mcap {
 
@@ -57,8 +57,8 @@ struct Writer::Impl {
   WriterOptions options;
   std::FILE* file = nullptr;
   bool closed = false;
-  std::uint64_t offset = 0;     // bytes written to the file
-  std::uint32_t data_crc = 0;   // CRC of every byte written before DataEnd
+  std::uint64_t offset = 0;    // bytes written to the file
+  std::uint32_t data_crc = 0;  // CRC of every byte written before DataEnd
 
   std::vector<Schema> schemas;
   std::vector<Channel> channels;  // channels[i].id == i + 1
@@ -445,7 +445,11 @@ void Writer::close() {
   if (std::fclose(f) != 0) m.fail("cannot close");
 }
 
-std::uint64_t Writer::messages() const { return impl_->messages; }
-std::uint64_t Writer::bytes_on_disk() const { return impl_->offset; }
+std::uint64_t Writer::messages() const {
+  return impl_->messages;
+}
+std::uint64_t Writer::bytes_on_disk() const {
+  return impl_->offset;
+}
 
 }  // namespace bcnav::mcap

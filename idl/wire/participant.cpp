@@ -1,4 +1,4 @@
-#include "wire/participant.hpp"
+#include "idl/wire/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -67,7 +67,7 @@ dds::Topic& Participant::topic(const TopicSpec& spec, dds::TypeSupport type) {
   // The TypeObject itself does not: a Fast DDS 2.9 participant that receives a complete
   // TypeObject in discovery builds a DynamicType from it inside discovery, and for a type with
   // a sequence of structs (ControllerStatus) that crashes the receiver (TypeObjectFactory::
-  // get_sequence_identifier, seen with bcnav-topic; tests/integration/topic_tool_test.cpp
+  // get_sequence_identifier, seen with bcnav-topic; tests/integration/test_topic_tool.cpp
   // runs the tools against a controller for this reason). TypeLookup replies do not take
   // that path.
   type->auto_fill_type_information(true);

@@ -25,7 +25,7 @@
 #include <string>
 #include <utility>
 
-#include "wire/topics.hpp"
+#include "idl/wire/topics.hpp"
 
 namespace bcnav::wire {
 

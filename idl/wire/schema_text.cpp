@@ -1,5 +1,5 @@
 // Lookup of the generated schema table (schema_text.inc, written by wire/schema_text.cmake).
-#include "wire/schema_text.hpp"
+#include "idl/wire/schema_text.hpp"
 
 namespace bcnav::wire {
 

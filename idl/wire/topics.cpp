@@ -1,4 +1,4 @@
-#include "wire/topics.hpp"
+#include "idl/wire/topics.hpp"
 
 #include <stdexcept>
 

@@ -2,7 +2,6 @@
 
 # Lockstep command bookkeeping: pure logic, no DDS (unit-tested alone).
 add_library(bcnav_sim_commands STATIC command_tracker.cpp)
-target_include_directories(bcnav_sim_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 bcnav_project_target(bcnav_sim_commands)
 
 add_library(bcnav_sim_node STATIC sim_node.cpp)

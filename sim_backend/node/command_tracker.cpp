@@ -1,4 +1,4 @@
-#include "node/command_tracker.hpp"
+#include "sim_backend/node/command_tracker.hpp"
 
 #include <cmath>
 

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "hal/common/stop_signal.hpp"
-#include "node/sim_node.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/node/sim_node.hpp"
+#include "sim_backend/world/world_loader.hpp"
 
 namespace {
 

@@ -1,6 +1,4 @@
-#include "node/sim_node.hpp"
-
-#include <time.h>
+#include "sim_backend/node/sim_node.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,18 +9,13 @@
 #include <stdexcept>
 #include <thread>
 
-#include "bcnav_msgs/CameraFramePubSubTypes.h"
-#include "bcnav_msgs/ContactPubSubTypes.h"
-#include "bcnav_msgs/DriveCommandPubSubTypes.h"
-#include "bcnav_msgs/LaserScanPubSubTypes.h"
-#include "bcnav_msgs/Pose2DPubSubTypes.h"
-#include "bcnav_msgs/SimTickPubSubTypes.h"
-#include "wire/participant.hpp"
+#include "hal/common/monotonic.hpp"
+#include "idl/wire/endpoints.hpp"
+#include "idl/wire/lockstep_resend.hpp"
 
 namespace bcnav::sim {
 
 namespace msg = bcnav::msg;
-using wire::TopicId;
 
 const char* to_string(ClockMode mode) {
   return mode == ClockMode::kLockstep ? "lockstep" : "realtime";
@@ -30,25 +23,25 @@ const char* to_string(ClockMode mode) {
 
 namespace {
 
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-void sleep_until_ns(std::int64_t t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
+using hal::monotonic_ns;
+using hal::sleep_until_monotonic_ns;
 
 std::uint32_t random_session() {
   std::random_device rd;
   std::uint32_t s = 0;
   while (s == 0) s = rd();
   return s;
+}
+
+DriveInput to_drive_input(const msg::DriveCommand& c) {
+  DriveInput in;
+  in.seq = c.header().seq();
+  in.answers_tick = c.answers_tick();
+  in.session = c.session();
+  in.linear_mps = c.linear_mps();
+  in.angular_rps = c.angular_rps();
+  in.stop = (c.flags() & msg::DRIVE_FLAG_STOP) != 0;
+  return in;
 }
 
 // What a command with non-finite velocities becomes: a stop, for the period it answers.
@@ -74,35 +67,6 @@ std::uint8_t contact_phase(ContactPhase p) {
 
 }  // namespace
 
-struct SimNode::Dds {
-  explicit Dds(int domain, SimNode& node)
-      : participant({.domain = domain, .name = "bcnav-sim", .type_lookup_client = false}),
-        scan(participant, TopicId::kScan),
-        camera(participant, TopicId::kCamera),
-        pose(participant, TopicId::kPose),
-        contact(participant, TopicId::kContact),
-        clock(participant, TopicId::kClock),
-        drive(participant, TopicId::kDrive,
-              [&node](const msg::DriveCommand& c, const wire::dds::SampleInfo&) {
-                DriveInput in;
-                in.seq = c.header().seq();
-                in.answers_tick = c.answers_tick();
-                in.session = c.session();
-                in.linear_mps = c.linear_mps();
-                in.angular_rps = c.angular_rps();
-                in.stop = (c.flags() & msg::DRIVE_FLAG_STOP) != 0;
-                node.on_command(in);
-              }) {}
-
-  wire::Participant participant;
-  wire::Writer<msg::LaserScanPubSubType> scan;
-  wire::Writer<msg::CameraFramePubSubType> camera;
-  wire::Writer<msg::Pose2DPubSubType> pose;
-  wire::Writer<msg::ContactPubSubType> contact;
-  wire::Writer<msg::SimTickPubSubType> clock;
-  wire::Reader<msg::DriveCommandPubSubType> drive;
-};
-
 SimNode::SimNode(Simulation& sim, const NodeConfig& config)
     : sim_(sim), config_(config), session_(random_session()) {
   const auto& cam = sim_.config().camera;
@@ -118,7 +82,9 @@ SimNode::SimNode(Simulation& sim, const NodeConfig& config)
   }
   snapshot_.ranges.resize(static_cast<std::size_t>(sim_.config().laser.rays));
   snapshot_.rgb.resize(sim_.camera().bytes());
-  dds_ = std::make_unique<Dds>(config.domain, *this);
+  dds_ = std::make_unique<wire::SimEndpoints>(
+      wire::ParticipantOptions{.domain = config.domain, .name = "bcnav-sim"},
+      [this](const msg::DriveCommand& c) { on_command(to_drive_input(c)); });
 }
 
 SimNode::~SimNode() = default;
@@ -206,10 +172,12 @@ void SimNode::publish_tick(bool repeat) {
     }
   }
 
-  // Contacts are events of the last period, delivered reliably: a repeat does not resend them,
-  // but its SimTick still lists them, so the original and the repeat describe the same tick.
+  // A repeat's SimTick still lists the contacts it does not resend (wire/lockstep_resend.hpp),
+  // so the original and the repeat describe the same tick.
   if (repeat && !sim_.contacts().empty()) published |= msg::PUBLISHED_CONTACT;
-  for (const ContactReport& c : repeat ? std::span<const ContactReport>() : sim_.contacts()) {
+  const bool with_contacts = wire::publishes_contacts(repeat);
+  for (const ContactReport& c :
+       with_contacts ? sim_.contacts() : std::span<const ContactReport>()) {
     if (count_write(dds_->contact.publish([&](msg::Contact& m) {
           m.header().stamp_ns(stamp_ns);
           m.point_x_m(c.point.x());
@@ -280,9 +248,7 @@ void SimNode::run_lockstep(const std::atomic<bool>& stop) {
   const std::int64_t wait_until =
       monotonic_ns() + static_cast<std::int64_t>(config_.peer_wait_s * 1e9);
   const int readers = std::max(1, config_.min_readers);
-  while (!stop && monotonic_ns() < wait_until &&
-         (dds_->drive.current() == 0 || dds_->clock.current() < readers ||
-          dds_->scan.current() < readers || dds_->pose.current() < readers)) {
+  while (!stop && monotonic_ns() < wait_until && !dds_->controller_matched(readers)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 
@@ -300,8 +266,7 @@ void SimNode::run_lockstep(const std::atomic<bool>& stop) {
     DriveInput cmd;
     {
       std::unique_lock lock(mutex_);
-      std::int64_t resend_at =
-          monotonic_ns() + static_cast<std::int64_t>(config_.resend_after_s * 1e9);
+      wire::ResendSchedule resend(config_.resend_after_s, monotonic_ns());
       std::int64_t last_warning = monotonic_ns();
       while (!answered_ && !stop) {
         answered_cv_.wait_for(lock, std::chrono::milliseconds(20));
@@ -313,13 +278,11 @@ void SimNode::run_lockstep(const std::atomic<bool>& stop) {
         const std::int64_t now = monotonic_ns();
         const int peers = dds_->drive.current();
         if (peers > 0) peer_seen = true;
-        if (now >= resend_at) {
-          // A late joiner or a lost sample: republish this tick (same stamp, next seq).
+        if (resend.due(now)) {
           lock.unlock();
           publish_tick(/*repeat=*/true);
           ++stats_.resends;
           lock.lock();
-          resend_at = now + static_cast<std::int64_t>(config_.resend_after_s * 1e9);
         }
         if (now - last_warning > 5'000'000'000LL) {
           last_warning = now;
@@ -363,7 +326,7 @@ void SimNode::run_realtime(const std::atomic<bool>& stop) {
       stats_.skipped_periods += static_cast<std::uint64_t>(missed);
       next += missed * period;
     }
-    sleep_until_ns(next);
+    sleep_until_monotonic_ns(next);
 
     DriveInput cmd;
     std::int64_t received = -1;
@@ -404,16 +367,8 @@ NodeStats SimNode::run(const std::atomic<bool>& stop) {
   }
   // The last samples may still be in flight to a reader (a recorder stopped as soon as this
   // process exits would lose the end of the run): give the reliable topics a moment to be
-  // acknowledged by every matched reader. One budget of 1 s for all of them: a writer whose
-  // readers only acknowledge with the next heartbeat would otherwise cost its own second each.
-  const std::int64_t ack_deadline = monotonic_ns() + 1'000'000'000;
-  for (auto* writer : {&dds_->scan.raw(), &dds_->camera.raw(), &dds_->pose.raw(),
-                       &dds_->contact.raw(), &dds_->clock.raw()}) {
-    const std::int64_t left = std::max<std::int64_t>(0, ack_deadline - monotonic_ns());
-    writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-        static_cast<std::int32_t>(left / 1'000'000'000),
-        static_cast<std::uint32_t>(left % 1'000'000'000)));
-  }
+  // acknowledged by every matched reader, 1 s for all of them.
+  dds_->wait_for_acknowledgments(std::chrono::seconds(1));
   print_status(true);
   stats_.sim_s = static_cast<double>(sim_.stamp_ns()) * 1e-9;
   stats_.wall_s = static_cast<double>(monotonic_ns() - start) * 1e-9;

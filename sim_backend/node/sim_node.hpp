@@ -14,8 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "node/command_tracker.hpp"
-#include "simulation/simulation.hpp"
+#include "sim_backend/node/command_tracker.hpp"
+#include "sim_backend/simulation/simulation.hpp"
+
+namespace bcnav::wire {
+struct SimEndpoints;  // the simulation's DDS endpoints (idl/wire/endpoints.hpp)
+}
 
 namespace bcnav::sim {
 
@@ -63,8 +67,6 @@ class SimNode {
   NodeStats run(const std::atomic<bool>& stop);
 
  private:
-  struct Dds;  // the DDS endpoints, kept out of this header
-
   void run_lockstep(const std::atomic<bool>& stop);
   void run_realtime(const std::atomic<bool>& stop);
   // Reads the sensors once for the current tick into snapshot_.
@@ -80,7 +82,7 @@ class SimNode {
   Simulation& sim_;
   NodeConfig config_;
   std::uint32_t session_;
-  std::unique_ptr<Dds> dds_;
+  std::unique_ptr<wire::SimEndpoints> dds_;  // DDS types stay out of this header
   NodeStats stats_;
 
   // The current tick's sensor readings, sized once at construction.

@@ -71,7 +71,7 @@
 // Begin); with c = 2 it still bounced once above 0.5 m/s; with c = 3 it stays on the wall from
 // the first touch at 0.3, 0.6 and 1.2 m/s, like a robot with a soft bumper.
 
-#include "physics/robot.hpp"
+#include "sim_backend/physics/robot.hpp"
 
 #include <Simbody.h>
 

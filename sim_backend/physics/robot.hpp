@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "world/outline.hpp"
+#include "sim_backend/world/outline.hpp"
 
 namespace bcnav::sim {
 

@@ -14,18 +14,17 @@
 // rows still unresolved into two runs; the column is resolved into a handful of spans of rows
 // first, then each span is shaded.
 //
-// Surfaces are textured with mip-mapped tiles (trilinear, by the pixel's footprint), lit by
-// the world's ambient light plus Lambert point lights with 1 / (1 + d^2) falloff (no shadows).
-#include "sensors/camera.hpp"
+// Surfaces are textured with mip-mapped tiles (trilinear, by the pixel's footprint, by the rule
+// of world/texture_sampling.hpp), lit by the world's ambient light plus Lambert point lights
+// with 1 / (1 + d^2) falloff (no shadows).
+#include "sim_backend/sensors/camera.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 
-#include "sensors/gaussian.hpp"
+#include "sim_backend/sensors/gaussian.hpp"
 
 namespace bcnav::sim {
 
@@ -35,107 +34,6 @@ const NormalTable& normal_table() {
   static const NormalTable table;
   return table;
 }
-
-// floor(x) for x >= -1 without a library call.
-inline int floor_from_minus1(float x) {
-  return static_cast<int>(x + 1.f) - 1;
-}
-
-// The fractional part of x in [0, 1), for |x| < 2^63.
-inline double fract(double x) {
-  const double t = static_cast<double>(static_cast<long long>(x));
-  const double f = x - t;
-  return f < 0.0 ? f + 1.0 : f;
-}
-
-// log2(x) for x >= 1, piecewise linear between powers of two (error < 0.09): plenty for a
-// level of detail, and monotonic and continuous.
-inline float fast_log2(float x) {
-  const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
-  const int e = static_cast<int>(bits >> 23) - 127;
-  const float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u);  // in [1, 2)
-  return static_cast<float>(e) + (m - 1.f);
-}
-
-inline std::uint32_t pack_rgb(float r, float g, float b) {
-  auto q = [](float v) {
-    return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.f, 255.f)));
-  };
-  return q(r) | (q(g) << 8) | (q(b) << 16);
-}
-
-// One axis of a bilinear tap into a tile of n texels that wraps around: the two texel indices
-// and their weights in 8-bit fixed point (summing to 256), at the fraction f in [0, 1) of the
-// tile.
-struct Axis {
-  int i0;
-  int i1;
-  std::uint32_t w0;
-  std::uint32_t w1;
-};
-
-inline Axis axis(float f, float nf, int n) {
-  const float x = f * nf - 0.5f;  // texel centres at half-integers; x in [-0.5, n - 0.5)
-  int i0 = floor_from_minus1(x);
-  const std::uint32_t w1 =
-      std::min(static_cast<std::uint32_t>((x - static_cast<float>(i0)) * 256.f), 256u);
-  if (i0 < 0) {
-    i0 += n;
-  }
-  if (i0 >= n) {
-    i0 -= n;
-  }
-  return {i0, i0 + 1 == n ? 0 : i0 + 1, 256u - w1, w1};
-}
-
-// Bilinear blend of four packed 0x00BBGGRR texels, in 8-bit units times 256: R and B share
-// one 32-bit multiply per texel (each 16-bit lane stays below 65536).
-struct Rgb256 {
-  std::uint32_t rb;  // R in bits 0..15, B in bits 16..31
-  std::uint32_t g;
-};
-
-inline Rgb256 bilerp(const std::uint32_t* texels, int w, const Axis& ax, const Axis& ay) {
-  const std::uint32_t* r0 = texels + static_cast<std::size_t>(ay.i0) * w;
-  const std::uint32_t* r1 = texels + static_cast<std::size_t>(ay.i1) * w;
-  const std::uint32_t p00 = r0[ax.i0];
-  const std::uint32_t p01 = r0[ax.i1];
-  const std::uint32_t p10 = r1[ax.i0];
-  const std::uint32_t p11 = r1[ax.i1];
-  const std::uint32_t w00 = (ax.w0 * ay.w0) >> 8;
-  const std::uint32_t w01 = (ax.w1 * ay.w0) >> 8;
-  const std::uint32_t w10 = (ax.w0 * ay.w1) >> 8;
-  const std::uint32_t w11 = 256u - w00 - w01 - w10;
-  constexpr std::uint32_t kRB = 0x00ff00ffu;
-  return {(p00 & kRB) * w00 + (p01 & kRB) * w01 + (p10 & kRB) * w10 + (p11 & kRB) * w11,
-          ((p00 >> 8) & 255u) * w00 + ((p01 >> 8) & 255u) * w01 + ((p10 >> 8) & 255u) * w10 +
-              ((p11 >> 8) & 255u) * w11};
-}
-
-inline void to_float(const Rgb256& s, float* out) {
-  constexpr float k = 1.f / 256.f;
-  out[0] = static_cast<float>(s.rb & 0xffffu) * k;
-  out[1] = static_cast<float>(s.g) * k;
-  out[2] = static_cast<float>(s.rb >> 16) * k;
-}
-
-// Mip level and blend fraction for `texels` level-0 texels per pixel.
-inline void level_of_detail(float texels, int last, int& l0, float& f) {
-  l0 = 0;
-  f = 0.f;
-  if (!(texels > 1.f) || last == 0) {
-    return;
-  }
-  const float lod = fast_log2(texels);
-  l0 = static_cast<int>(lod);
-  f = lod - static_cast<float>(l0);
-  if (l0 >= last) {
-    l0 = last;
-    f = 0.f;
-  }
-}
-
-constexpr float kMinBlend = 1.f / 64.f;  // below this, the second mip level is not sampled
 
 // Footprint of a pixel (metres on the surface) at horizontal distance t, for a ray rising k
 // per metre, on a surface whose normal makes cos_i with the ray: the square-on footprint
@@ -215,48 +113,10 @@ Camera::Camera(const World& world, const Outline& outline, const CameraConfig& c
     v->resize(static_cast<std::size_t>(H));
   }
 
-  // Mip pyramids of every texture, each level a box-filtered half of the one before.
-  mips_.resize(ntex);
-  for (std::size_t t = 0; t < ntex; ++t) {
-    const Texture& tex = world_.textures[t];
-    cv::Mat3f level;
-    if (tex.tile().empty()) {
-      const cv::Vec3f m = tex.mean();
-      level = cv::Mat3f(1, 1, m);
-    } else {
-      tex.tile().convertTo(level, CV_32FC3);
-    }
-    MipChain& chain = mips_[t];
-    // Like Texture::sample: the tile spans tile_m along u and, with square texels,
-    // tile_m * rows / cols along v.
-    const double tile_u_m = tex.spec().tile_m > 0.0 ? tex.spec().tile_m : 1.0;
-    const double tile_v_m = tile_u_m * level.rows / level.cols;
-    chain.inv_tile_u_m = 1.0 / tile_u_m;
-    chain.inv_tile_v_m = 1.0 / tile_v_m;
-    chain.texels_per_m = static_cast<float>(level.cols / tile_u_m);
-    while (true) {
-      MipLevel ml;
-      ml.w = level.cols;
-      ml.h = level.rows;
-      ml.fw = static_cast<float>(ml.w);
-      ml.fh = static_cast<float>(ml.h);
-      ml.texels.resize(static_cast<std::size_t>(ml.w) * ml.h);
-      for (int r = 0; r < ml.h; ++r) {
-        const cv::Vec3f* row = level.ptr<cv::Vec3f>(r);
-        for (int c = 0; c < ml.w; ++c) {
-          ml.texels[static_cast<std::size_t>(r) * ml.w + c] =
-              pack_rgb(row[c][0], row[c][1], row[c][2]);
-        }
-      }
-      chain.levels.push_back(std::move(ml));
-      if (level.cols == 1 && level.rows == 1) {
-        break;
-      }
-      cv::Mat3f next;
-      cv::resize(level, next, cv::Size(std::max(1, level.cols / 2), std::max(1, level.rows / 2)), 0,
-                 0, cv::INTER_AREA);
-      level = next;
-    }
+  // Mip pyramids of every texture.
+  mips_.reserve(ntex);
+  for (const Texture& tex : world_.textures) {
+    mips_.push_back(make_mip_chain(tex));
   }
 
   for (const PointLight& l : world_.lighting.lights) {
@@ -273,26 +133,6 @@ Camera::Camera(const World& world, const Outline& outline, const CameraConfig& c
 
   if (config_.noise_std > 0.0) {
     (void)normal_table();  // build it now, not in the first frame
-  }
-}
-
-void Camera::sample(const MipChain& chain, double u, double v, float footprint_m, float* out) {
-  // Position in the tile as fractions in [0, 1); v grows upwards, rows grow downwards.
-  const float fu = static_cast<float>(fract(u * chain.inv_tile_u_m));
-  const float fv = static_cast<float>(fract(-v * chain.inv_tile_v_m));
-  int l0 = 0;
-  float f = 0.f;
-  level_of_detail(footprint_m * chain.texels_per_m, static_cast<int>(chain.levels.size()) - 1, l0,
-                  f);
-  const MipLevel& a = chain.levels[static_cast<std::size_t>(l0)];
-  to_float(bilerp(a.texels.data(), a.w, axis(fu, a.fw, a.w), axis(fv, a.fh, a.h)), out);
-  if (f > kMinBlend) {
-    const MipLevel& b = chain.levels[static_cast<std::size_t>(l0) + 1];
-    float o2[3];
-    to_float(bilerp(b.texels.data(), b.w, axis(fu, b.fw, b.w), axis(fv, b.fh, b.h)), o2);
-    for (int k = 0; k < 3; ++k) {
-      out[k] += f * (o2[k] - out[k]);
-    }
   }
 }
 
@@ -436,8 +276,9 @@ void Camera::shade_span(const Span& span, const Column& c) {
         const double y = c.oy + t * c.dy;
         const float fk = static_cast<float>(k);
         const float slant = std::sqrt(1.f + fk * fk);
-        sample(chain, x, y, footprint(static_cast<float>(t), slant, inv_f, std::abs(fk) / slant),
-               out + 3 * j);
+        sample_mips(chain, x, y,
+                    footprint(static_cast<float>(t), slant, inv_f, std::abs(fk) / slant),
+                    out + 3 * j);
         span_x_[q] = static_cast<float>(x);
         span_y_[q] = static_cast<float>(y);
         span_z_[q] = static_cast<float>(z);
@@ -460,30 +301,12 @@ void Camera::shade_span(const Span& span, const Column& c) {
       const float km =
           static_cast<float>(row_sy_[static_cast<std::size_t>((span.j0 + span.j1) / 2)] * c.inv_n);
       const float slant_m = std::sqrt(1.f + km * km);
-      int l0 = 0;
-      float f = 0.f;
-      level_of_detail(footprint(t, slant_m, inv_f, cos_h / slant_m) * chain.texels_per_m,
-                      static_cast<int>(chain.levels.size()) - 1, l0, f);
-      const bool blend = f > kMinBlend;
-      const MipLevel& la = chain.levels[static_cast<std::size_t>(l0)];
-      const MipLevel& lb = chain.levels[static_cast<std::size_t>(blend ? l0 + 1 : l0)];
-      const float fu = static_cast<float>(fract(h.u_m * chain.inv_tile_u_m));
-      const Axis ax_a = axis(fu, la.fw, la.w);
-      const Axis ax_b = axis(fu, lb.fw, lb.w);
+      const MipColumnSampler sampler(chain, h.u_m, footprint(t, slant_m, inv_f, cos_h / slant_m));
       const int n = span.j1 - span.j0;
       for (int q = 0; q < n; ++q) {
         const int j = span.j0 + q;
         const double z = c.hc + row_sy_[static_cast<std::size_t>(j)] * c.inv_n * h.distance;
-        const float fv = static_cast<float>(fract(-z * chain.inv_tile_v_m));
-        float* albedo = out + 3 * static_cast<std::size_t>(j);
-        to_float(bilerp(la.texels.data(), la.w, ax_a, axis(fv, la.fh, la.h)), albedo);
-        if (blend) {
-          float b[3];
-          to_float(bilerp(lb.texels.data(), lb.w, ax_b, axis(fv, lb.fh, lb.h)), b);
-          for (int ch = 0; ch < 3; ++ch) {
-            albedo[ch] += f * (b[ch] - albedo[ch]);
-          }
-        }
+        sampler.sample(z, out + 3 * static_cast<std::size_t>(j));
         span_x_[q] = px;
         span_y_[q] = py;
         span_z_[q] = static_cast<float>(z);

@@ -7,7 +7,8 @@
 #include <span>
 #include <vector>
 
-#include "world/outline.hpp"
+#include "sim_backend/world/outline.hpp"
+#include "sim_backend/world/texture_sampling.hpp"
 
 namespace bcnav::sim {
 
@@ -34,21 +35,6 @@ class Camera {
   }
 
  private:
-  // One level of a texture's mip pyramid: RGB packed as 0x00BBGGRR, row-major, row 0 at the
-  // top of the tile (its +v edge).
-  struct MipLevel {
-    int w = 0;
-    int h = 0;
-    float fw = 0.f;  // w and h as floats
-    float fh = 0.f;
-    std::vector<std::uint32_t> texels;
-  };
-  struct MipChain {
-    std::vector<MipLevel> levels;  // levels[0] is the tile itself, each next one half the size
-    double inv_tile_u_m = 1.0;     // tile repeats per metre along u and v
-    double inv_tile_v_m = 1.0;
-    float texels_per_m = 1.f;  // level 0, along u
-  };
   struct Light {
     float x, y, z;  // position
     float r, g, b;  // colour * intensity
@@ -72,7 +58,6 @@ class Camera {
     bool has_ceiling = false;
   };
 
-  static void sample(const MipChain& chain, double u, double v, float footprint_m, float* out);
   void light_span(int n, float nx, float ny, float nz);
   void resolve_column(const Column& c, std::size_t nhits);
   void shade_span(const Span& span, const Column& c);

@@ -1,4 +1,4 @@
-#include "sensors/laser.hpp"
+#include "sim_backend/sensors/laser.hpp"
 
 #include <algorithm>
 #include <cmath>

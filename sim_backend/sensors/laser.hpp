@@ -6,8 +6,8 @@
 #include <span>
 #include <vector>
 
-#include "sensors/gaussian.hpp"
-#include "world/outline.hpp"
+#include "sim_backend/sensors/gaussian.hpp"
+#include "sim_backend/world/outline.hpp"
 
 namespace bcnav::sim {
 

@@ -1,9 +1,9 @@
-#include "simulation/simulation.hpp"
+#include "sim_backend/simulation/simulation.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "world/world_loader.hpp"
+#include "sim_backend/world/world_loader.hpp"
 
 namespace bcnav::sim {
 

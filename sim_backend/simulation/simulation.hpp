@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "physics/robot.hpp"
-#include "sensors/camera.hpp"
-#include "sensors/laser.hpp"
-#include "world/outline.hpp"
-#include "world/world.hpp"
+#include "sim_backend/physics/robot.hpp"
+#include "sim_backend/sensors/camera.hpp"
+#include "sim_backend/sensors/laser.hpp"
+#include "sim_backend/world/outline.hpp"
+#include "sim_backend/world/world.hpp"
 
 namespace bcnav::sim {
 

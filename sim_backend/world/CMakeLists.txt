@@ -2,7 +2,9 @@
 add_library(bcnav_sim_world STATIC
   world.cpp
   texture.cpp
+  texture_sampling.cpp       # the tile on a surface, mip pyramids, the taps
   world_loader.cpp
+  yaml_fields.cpp            # world files: typed YAML fields, errors naming file and line
   outline.cpp
   top_down_map.cpp
   world_rules.cpp            # the 2 m gap and spawn clearance rules
@@ -10,7 +12,6 @@ add_library(bcnav_sim_world STATIC
   world_generator.cpp        # generated worlds: textures, lights, spawns, the file, the checks
   generated_world_files.cpp  # generated worlds: a set written to a folder
 )
-target_include_directories(bcnav_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(bcnav_sim_world PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
                                       PRIVATE yaml-cpp)
 target_compile_definitions(bcnav_sim_world PUBLIC

@@ -1,5 +1,5 @@
 // Writing a set of generated worlds to a folder (generated_world_files.hpp).
-#include "world/generated_world_files.hpp"
+#include "sim_backend/world/generated_world_files.hpp"
 
 #include <cstdio>
 #include <filesystem>

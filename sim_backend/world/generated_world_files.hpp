@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "world/world_generator.hpp"
+#include "sim_backend/world/world_generator.hpp"
 
 namespace bcnav::sim {
 

@@ -1,4 +1,4 @@
-#include "world/outline.hpp"
+#include "sim_backend/world/outline.hpp"
 
 #include <algorithm>
 #include <array>

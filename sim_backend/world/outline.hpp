@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-#include "world/world.hpp"
+#include "sim_backend/world/world.hpp"
 
 namespace bcnav::sim {
 
@@ -71,4 +71,4 @@ void for_each_within(const Outline& outline, const Eigen::Vector2d& p, double ra
 
 }  // namespace bcnav::sim
 
-#include "world/outline_inl.hpp"
+#include "sim_backend/world/outline_inl.hpp"

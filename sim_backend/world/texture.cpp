@@ -1,9 +1,10 @@
-// Texture tiles: procedural generators and bilinear wrap-around sampling.
+// Texture tiles: procedural generators, image files, and Texture::sample over the sampling rule
+// of world/texture_sampling.hpp.
 //
 // The generators use only an integer hash of their own and the basic floating-point
 // operations (+, -, *, /, floor), never <random> distributions or transcendental functions,
 // so a spec gives the same bytes on every platform and standard library.
-#include "world/texture.hpp"
+#include "sim_backend/world/texture.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,6 +14,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <utility>
+
+#include "sim_backend/world/texture_sampling.hpp"
 
 namespace bcnav::sim {
 
@@ -352,38 +355,9 @@ Texture::Texture(TextureSpec spec, cv::Mat3b tile)
 }
 
 cv::Vec3f Texture::sample(double u_m, double v_m) const {
-  if (tile_.empty()) {
-    return mean_;
-  }
-  const int w = tile_.cols;
-  const int h = tile_.rows;
-  const double tile_u = spec_.tile_m > 0.0 ? spec_.tile_m : 1.0;
-  const double tile_v = tile_u * h / w;
-  // Texel centres sit at half-integer positions; row 0 is the top (+v) edge of the tile.
-  double x = u_m / tile_u * w - 0.5;
-  double y = (1.0 - v_m / tile_v) * h - 0.5;
-  if (!std::isfinite(x) || !std::isfinite(y)) {
-    return mean_;
-  }
-  x -= std::floor(x / w) * w;  // into [0, w], keeping the integers small
-  y -= std::floor(y / h) * h;
-  const double fx0 = std::floor(x);
-  const double fy0 = std::floor(y);
-  const float tx = static_cast<float>(x - fx0);
-  const float ty = static_cast<float>(y - fy0);
-  const int x0 = static_cast<int>(fx0) % w;
-  const int y0 = static_cast<int>(fy0) % h;
-  const int x1 = (x0 + 1) % w;
-  const int y1 = (y0 + 1) % h;
-  const cv::Vec3b& p00 = tile_(y0, x0);
-  const cv::Vec3b& p10 = tile_(y0, x1);
-  const cv::Vec3b& p01 = tile_(y1, x0);
-  const cv::Vec3b& p11 = tile_(y1, x1);
-  cv::Vec3f out;
-  for (int k = 0; k < 3; ++k) {
-    const float top = float(p00[k]) + (float(p10[k]) - float(p00[k])) * tx;
-    const float bottom = float(p01[k]) + (float(p11[k]) - float(p01[k])) * tx;
-    out[k] = top + (bottom - top) * ty;
+  cv::Vec3f out = mean_;
+  if (!tile_.empty()) {
+    sample_tile(tile_, place_tile(spec_, tile_.cols, tile_.rows), u_m, v_m, out.val);
   }
   return out;
 }

@@ -1,7 +1,8 @@
 // Textures for walls, obstacles, floor and ceiling: an RGB tile that repeats over the surface.
 //
 // A texture is generated once at load time, procedurally from its kind, colours and seed, or
-// read from an image file, and sampled by the camera in surface coordinates (metres).
+// read from an image file, and sampled in surface coordinates (metres) by the rule of
+// world/texture_sampling.hpp.
 #pragma once
 
 #include <array>
@@ -45,9 +46,10 @@ class Texture {
   const cv::Mat3b& tile() const { return tile_; }  // RGB order, not OpenCV's BGR
 
   // Colour at surface coordinates (u, v) in metres; the tile repeats. Bilinear, RGB, 8-bit
-  // units (0..255). u runs along the surface, v upwards; tile row 0 is the tile's top (+v)
-  // edge. The tile spans tile_m along u and tile_m * rows / cols along v (procedural tiles are
-  // square; an image keeps its aspect ratio).
+  // units (0..255): the camera's tap at full resolution, by the rule of
+  // world/texture_sampling.hpp (u runs along the surface, v upwards; tile row 0 is the tile's
+  // top (+v) edge; the tile spans tile_m along u and tile_m * rows / cols along v: procedural
+  // tiles are square, an image keeps its aspect ratio). The mean where u or v is not finite.
   cv::Vec3f sample(double u_m, double v_m) const;
 
   // The mean colour of the tile (RGB, 0..255), for the top-down map and distant fallbacks.

@@ -1,4 +1,4 @@
-#include "world/top_down_map.hpp"
+#include "sim_backend/world/top_down_map.hpp"
 
 #include <algorithm>
 #include <array>

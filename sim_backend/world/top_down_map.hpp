@@ -4,7 +4,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "world/world.hpp"
+#include "sim_backend/world/world.hpp"
 
 namespace bcnav::sim {
 

@@ -1,4 +1,4 @@
-#include "world/world.hpp"
+#include "sim_backend/world/world.hpp"
 
 #include <algorithm>
 #include <cmath>

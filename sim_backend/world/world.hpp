@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "world/texture.hpp"
+#include "sim_backend/world/texture.hpp"
 
 namespace bcnav::sim {
 

@@ -3,7 +3,7 @@
 // loader and checked against the world rules; a refused candidate is drawn again from the next
 // sub-seed. Integer draws and integer-valued text only, so a seed gives the same bytes
 // everywhere.
-#include "world/world_generator.hpp"
+#include "sim_backend/world/world_generator.hpp"
 
 #include <algorithm>
 #include <array>
@@ -11,10 +11,10 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "world/generator_rng.hpp"
-#include "world/world_layouts.hpp"
-#include "world/world_loader.hpp"
-#include "world/world_rules.hpp"
+#include "sim_backend/world/generator_rng.hpp"
+#include "sim_backend/world/world_layouts.hpp"
+#include "sim_backend/world/world_loader.hpp"
+#include "sim_backend/world/world_rules.hpp"
 
 namespace bcnav::sim {
 
@@ -34,8 +34,8 @@ constexpr int kCellCm = 10;
 constexpr int kMinSpawns = 4;
 constexpr int kMaxSpawns = 6;
 
-const TextureKind kKinds[] = {TextureKind::kSolid,   TextureKind::kBricks, TextureKind::kPlaster,
-                              TextureKind::kPlanks,  TextureKind::kTiles,  TextureKind::kStripes,
+const TextureKind kKinds[] = {TextureKind::kSolid,    TextureKind::kBricks, TextureKind::kPlaster,
+                              TextureKind::kPlanks,   TextureKind::kTiles,  TextureKind::kStripes,
                               TextureKind::kCheckers, TextureKind::kNoise};
 
 // ---------------------------------------------------------------------------------------------
@@ -102,10 +102,10 @@ class TextureDrawer {
       const cv::Vec3b c = hsv(rng_.range(0, 1535), s, rng_.range(6, 252));
       if (!avoided(c)) return c;
     }
-    throw std::invalid_argument(
-        "world generator: no colour far enough from the " +
-        std::to_string(config_.avoid_colors.size()) + " colours to avoid (tolerance " +
-        std::to_string(config_.avoid_color_tolerance) + ")");
+    throw std::invalid_argument("world generator: no colour far enough from the " +
+                                std::to_string(config_.avoid_colors.size()) +
+                                " colours to avoid (tolerance " +
+                                std::to_string(config_.avoid_color_tolerance) + ")");
   }
 
   // A second colour for a pattern: unrelated, or the first one lighter or darker.
@@ -218,9 +218,9 @@ Dressing dress(const Layout& l, GeneratorRng& rng, const GeneratorConfig& config
 // The floor: which 10 cm cells the robot fits on, and whether they are one piece.
 
 struct FreeFloor {
-  std::vector<worldgen::Point> cells;        // centres (cm) of the cells the robot fits on
-  std::vector<double> clearance_m;           // per cell
-  int pieces = 0;                            // 4-connected pieces among them
+  std::vector<worldgen::Point> cells;  // centres (cm) of the cells the robot fits on
+  std::vector<double> clearance_m;     // per cell
+  int pieces = 0;                      // 4-connected pieces among them
 };
 
 FreeFloor free_floor(const Layout& l) {
@@ -355,7 +355,8 @@ Candidate draw_candidate(const GeneratorConfig& config, LayoutKind kind, Generat
   }
   std::vector<LightDraw> lights(static_cast<std::size_t>(rng.range(1, 6)));
   for (LightDraw& light : lights) {
-    light.at = floor.cells[static_cast<std::size_t>(rng.range(0, static_cast<int>(floor.cells.size()) - 1))];
+    light.at = floor.cells[static_cast<std::size_t>(
+        rng.range(0, static_cast<int>(floor.cells.size()) - 1))];
     light.below_ceiling_cm = rng.range(10, 30);
     light.intensity_tenths = rng.range(15, 80);
     for (int& c : light.color_hundredths) c = rng.range(85, 100);
@@ -398,8 +399,8 @@ Candidate draw_candidate(const GeneratorConfig& config, LayoutKind kind, Generat
        ", attempt " + std::to_string(attempt) + ".\n";
   y += "bcnav_world: 1\n";
   y += "name: " + name + "\n";
-  std::string what = std::string(layout_title(kind)) + ", " + hundredths(w_cm) + " m x " +
-                     hundredths(h_cm) + " m";
+  std::string what =
+      std::string(layout_title(kind)) + ", " + hundredths(w_cm) + " m x " + hundredths(h_cm) + " m";
   if (l.partitions > 0) what += ", " + plural(static_cast<std::size_t>(l.partitions), "partition");
   if (kind == LayoutKind::kCorridors) what += ", " + plural(l.holes.size(), "block");
   if (!l.pillars.empty()) what += ", " + plural(l.pillars.size(), "pillar");

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "world/world.hpp"
+#include "sim_backend/world/world.hpp"
 
 namespace bcnav::sim {
 

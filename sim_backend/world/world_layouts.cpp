@@ -1,6 +1,6 @@
 // Floor plans for the world generator (world_layouts.hpp). All sizes are integer centimetres
 // on a 10 cm grid; distances are computed in centimetres from those integers.
-#include "world/world_layouts.hpp"
+#include "sim_backend/world/world_layouts.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,12 +27,18 @@ struct V {
 
 // sqrt, not std::hypot: IEEE requires sqrt to be exact, hypot may differ by a bit between
 // libraries, and the plan's decisions must not.
-double length(double x, double y) { return std::sqrt(x * x + y * y); }
+double length(double x, double y) {
+  return std::sqrt(x * x + y * y);
+}
 
-V v(Point p) { return {static_cast<double>(p.x), static_cast<double>(p.y)}; }
+V v(Point p) {
+  return {static_cast<double>(p.x), static_cast<double>(p.y)};
+}
 
 // A multiple of 10 cm from lo to hi (both multiples of 10).
-int draw_cm(GeneratorRng& rng, int lo, int hi) { return rng.range(lo / 10, hi / 10) * 10; }
+int draw_cm(GeneratorRng& rng, int lo, int hi) {
+  return rng.range(lo / 10, hi / 10) * 10;
+}
 
 double point_segment(V p, V a, V b) {
   const double ex = b.x - a.x;
@@ -45,7 +51,9 @@ double point_segment(V p, V a, V b) {
   return length(dx, dy);
 }
 
-double cross(V o, V a, V b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+double cross(V o, V a, V b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
 
 // 0 when the segments cross, else the closest distance between them.
 double segment_segment(V a, V b, V c, V d) {
@@ -188,7 +196,9 @@ bool fits_disk(const Layout& l, V c, double radius_cm) {
   return on_floor_cm(l, c.x, c.y) && point_distance_cm(l, c) - radius_cm >= kPlaceGapCm;
 }
 
-Point to_point(V p) { return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))}; }
+Point to_point(V p) {
+  return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
+}
 
 Pillar draw_pillar(GeneratorRng& rng) {
   Pillar p;
@@ -268,9 +278,9 @@ Layout t_shape(GeneratorRng& rng) {
   const int stem = draw_cm(rng, kMinArmCm, w - 2 * kMinNotchCm);
   const int x0 = draw_cm(rng, kMinNotchCm, w - stem - kMinNotchCm);
   const int y = h - bar;
-  set_room(l, orient({{x0, 0}, {x0 + stem, 0}, {x0 + stem, y}, {w, y}, {w, h}, {0, h}, {0, y},
-                      {x0, y}},
-                     rng.range(0, 7)));
+  set_room(
+      l, orient({{x0, 0}, {x0 + stem, 0}, {x0 + stem, y}, {w, y}, {w, h}, {0, h}, {0, y}, {x0, y}},
+                rng.range(0, 7)));
   add_obstacles(l, rng, rng.range(0, 2), rng.range(0, 2));
   return l;
 }
@@ -283,9 +293,9 @@ Layout u_shape(GeneratorRng& rng) {
   const int a1 = draw_cm(rng, kMinArmCm, w - kMinArmCm - kMinNotchCm);
   const int a2 = draw_cm(rng, kMinArmCm, w - a1 - kMinNotchCm);
   const int base = draw_cm(rng, kMinArmCm, h - kMinNotchCm);
-  set_room(l, orient({{0, 0}, {w, 0}, {w, h}, {w - a2, h}, {w - a2, base}, {a1, base}, {a1, h},
-                      {0, h}},
-                     rng.range(0, 7)));
+  set_room(
+      l, orient({{0, 0}, {w, 0}, {w, h}, {w - a2, h}, {w - a2, base}, {a1, base}, {a1, h}, {0, h}},
+                rng.range(0, 7)));
   add_obstacles(l, rng, rng.range(0, 2), rng.range(0, 2));
   return l;
 }
@@ -341,7 +351,9 @@ Layout corridors(GeneratorRng& rng) {
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) blocks.push_back({x0[i], y0[j], x0[i] + bx[i], y0[j] + by[j]});
   }
-  const auto at = [&](int i, int j) -> Block& { return blocks[static_cast<std::size_t>(j * nx + i)]; };
+  const auto at = [&](int i, int j) -> Block& {
+    return blocks[static_cast<std::size_t>(j * nx + i)];
+  };
   // Some blocks left out (small plazas, wider junctions); at least one stays.
   int present = 0;
   for (Block& b : blocks) {
@@ -389,7 +401,8 @@ Layout corridors(GeneratorRng& rng) {
       add_chain(l, corners, true, group);
     } else {
       std::vector<Point> chain;
-      for (int k = 1; k <= 4; ++k) chain.push_back(corners[static_cast<std::size_t>((b.open_side + k) % 4)]);
+      for (int k = 1; k <= 4; ++k)
+        chain.push_back(corners[static_cast<std::size_t>((b.open_side + k) % 4)]);
       add_chain(l, chain, false, group);
     }
   }
@@ -412,7 +425,8 @@ bool try_partition(Layout& l, GeneratorRng& rng) {
     chain = {a, {a.x + d.x, a.y + d.y}};
   } else if (type < 7) {
     const std::size_t outline = l.room.size();  // the room's walls come first
-    const WallPiece& w = l.walls[static_cast<std::size_t>(rng.range(0, static_cast<int>(outline) - 1))];
+    const WallPiece& w =
+        l.walls[static_cast<std::size_t>(rng.range(0, static_cast<int>(outline) - 1))];
     const int dx = w.b.x - w.a.x, dy = w.b.y - w.a.y;
     const int len = std::abs(dx) + std::abs(dy);
     if ((dx != 0 && dy != 0) || len < 2 * kMinNotchCm + 10) return false;
@@ -420,7 +434,8 @@ bool try_partition(Layout& l, GeneratorRng& rng) {
     const int ux = dx / len, uy = dy / len;
     const Point a{w.a.x + ux * along, w.a.y + uy * along};
     const int depth = draw_cm(rng, 150, 500);
-    chain = {a, {a.x - uy * depth, a.y + ux * depth}};  // inwards: the outline runs counter-clockwise
+    chain = {a,
+             {a.x - uy * depth, a.y + ux * depth}};  // inwards: the outline runs counter-clockwise
     touching = static_cast<int>(&w - l.walls.data());
   } else {
     const Point c = to_point(random_point(l, rng));

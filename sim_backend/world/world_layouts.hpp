@@ -8,8 +8,8 @@
 
 #include <vector>
 
-#include "world/generator_rng.hpp"
-#include "world/world_generator.hpp"
+#include "sim_backend/world/generator_rng.hpp"
+#include "sim_backend/world/world_generator.hpp"
 
 namespace bcnav::sim::worldgen {
 

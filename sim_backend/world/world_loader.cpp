@@ -1,6 +1,7 @@
 // World files: YAML (yaml-cpp) in the format of docs/world-format.md, read strictly. Every
-// error names the file, the 1-based line the problem is on, and what is wrong.
-#include "world/world_loader.hpp"
+// error names the file, the 1-based line the problem is on, and what is wrong. This file is
+// the world schema; reading a field of a type, and failing on it, is world/yaml_fields.hpp's.
+#include "sim_backend/world/world_loader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,13 +10,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <initializer_list>
 #include <map>
 #include <optional>
 #include <sstream>
 #include <utility>
 
-#include "world/outline.hpp"
+#include "sim_backend/world/outline.hpp"
+#include "sim_backend/world/yaml_fields.hpp"
 
 namespace bcnav::sim {
 
@@ -34,249 +35,6 @@ std::string fmt(double v) {
   os << v;
   return os.str();
 }
-
-std::string join(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& s : items) {
-    if (!out.empty()) {
-      out += ", ";
-    }
-    out += s;
-  }
-  return out;
-}
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) {
-    row[j] = j;
-  }
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0U : 1U)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-int node_line(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  return m.line >= 0 ? m.line + 1 : 0;
-}
-
-// A value in the file: the node, a path naming it in messages ("walls[2].height"), and the
-// line to report (the key's line when the value is empty).
-struct Field {
-  std::string path;
-  YAML::Node node;
-  int line = 0;
-};
-
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(int line, const std::string& reason) const {
-    throw WorldError(file_, line, reason);
-  }
-  [[noreturn]] void fail(const Field& f, const std::string& reason) const {
-    fail(f.line, f.path + ": " + reason);
-  }
-
-  // The entries of a map, checked for unknown and repeated keys.
-  class Map {
-   public:
-    Map(const Reader& r, const Field& f, std::initializer_list<const char*> allowed)
-        : reader_(r), field_(f) {
-      if (!f.node.IsMap()) {
-        r.fail(f, "expected a map of keys, got " + describe(f.node));
-      }
-      std::map<std::string, int> seen;
-      for (auto it = f.node.begin(); it != f.node.end(); ++it) {
-        const int key_line = node_line(it->first);
-        if (!it->first.IsScalar()) {
-          r.fail(key_line, f.path + ": keys must be plain names");
-        }
-        const std::string key = it->first.Scalar();
-        if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
-            allowed.end()) {
-          std::string reason =
-              "unknown key '" + key + "'" + (f.path.empty() ? "" : " in " + f.path);
-          std::string best;
-          std::size_t best_d = 3;
-          for (const char* a : allowed) {
-            const std::size_t d = edit_distance(key, a);
-            if (d < best_d) {
-              best_d = d;
-              best = a;
-            }
-          }
-          if (!best.empty()) {
-            reason += " (did you mean '" + best + "'?)";
-          } else {
-            reason += " (allowed: " + join({allowed.begin(), allowed.end()}) + ")";
-          }
-          r.fail(key_line, reason);
-        }
-        if (const auto prev = seen.find(key); prev != seen.end()) {
-          r.fail(key_line, f.path + ": key '" + key + "' given twice (first on line " +
-                               std::to_string(prev->second) + ")");
-        }
-        seen.emplace(key, key_line);
-        const int value_line = it->second.IsNull() ? key_line : node_line(it->second);
-        entries_.emplace(key, Field{child(key), it->second, value_line ? value_line : key_line});
-      }
-    }
-
-    std::optional<Field> get(const std::string& key) const {
-      const auto it = entries_.find(key);
-      if (it == entries_.end()) {
-        return std::nullopt;
-      }
-      return it->second;
-    }
-    Field need(const std::string& key) const {
-      auto f = get(key);
-      if (!f) {
-        reader_.fail(field_, "missing '" + key + "'");
-      }
-      return *f;
-    }
-    bool has(const std::string& key) const { return entries_.count(key) != 0; }
-    const Field& field() const { return field_; }
-
-   private:
-    std::string child(const std::string& key) const {
-      return field_.path.empty() ? key : field_.path + "." + key;
-    }
-    const Reader& reader_;
-    Field field_;
-    std::map<std::string, Field> entries_;
-  };
-
-  static std::string describe(const YAML::Node& n) {
-    switch (n.Type()) {
-      case YAML::NodeType::Null:
-        return "nothing";
-      case YAML::NodeType::Scalar:
-        return "'" + n.Scalar() + "'";
-      case YAML::NodeType::Sequence:
-        return "a list";
-      case YAML::NodeType::Map:
-        return "a map";
-      default:
-        return "an undefined value";
-    }
-  }
-
-  std::vector<Field> list(const Field& f) const {
-    if (!f.node.IsSequence()) {
-      fail(f, "expected a list, got " + describe(f.node));
-    }
-    std::vector<Field> out;
-    std::size_t i = 0;
-    for (const YAML::Node& n : f.node) {
-      const int l = node_line(n);
-      out.push_back({f.path + "[" + std::to_string(i++) + "]", n, l ? l : f.line});
-    }
-    return out;
-  }
-
-  double number(const Field& f) const {
-    if (f.node.IsScalar()) {
-      try {
-        const double v = f.node.as<double>();
-        if (std::isfinite(v)) {
-          return v;
-        }
-      } catch (const YAML::BadConversion&) {
-      }
-    }
-    fail(f, "expected a finite number, got " + describe(f.node));
-  }
-
-  // A length, size or radius: at least 1 mm.
-  double positive(const Field& f) const {
-    const double v = number(f);
-    if (!(v >= kMinLength)) {
-      fail(f, "must be a positive number of metres (at least 1 mm), got " + fmt(v));
-    }
-    return v;
-  }
-
-  long integer(const Field& f, long min, long max) const {
-    if (f.node.IsScalar()) {
-      try {
-        const long v = f.node.as<long>();
-        if (v >= min && v <= max) {
-          return v;
-        }
-        fail(f, "must be an integer from " + std::to_string(min) + " to " + std::to_string(max) +
-                    ", got " + std::to_string(v));
-      } catch (const YAML::BadConversion&) {
-      }
-    }
-    fail(f, "expected an integer, got " + describe(f.node));
-  }
-
-  std::string string(const Field& f) const {
-    if (!f.node.IsScalar()) {
-      fail(f, "expected a text, got " + describe(f.node));
-    }
-    return f.node.Scalar();
-  }
-
-  bool boolean(const Field& f) const {
-    if (f.node.IsScalar()) {
-      try {
-        return f.node.as<bool>();
-      } catch (const YAML::BadConversion&) {
-      }
-    }
-    fail(f, "expected true or false, got " + describe(f.node));
-  }
-
-  std::vector<double> numbers(const Field& f, std::size_t n) const {
-    if (!f.node.IsSequence() || f.node.size() != n) {
-      fail(f, "expected a list of " + std::to_string(n) + " numbers, got " + describe(f.node) +
-                  (f.node.IsSequence() ? " of " + std::to_string(f.node.size()) : ""));
-    }
-    std::vector<double> out;
-    for (const Field& e : list(f)) {
-      out.push_back(number(e));
-    }
-    return out;
-  }
-
-  Eigen::Vector2d point(const Field& f) const {
-    const auto v = numbers(f, 2);
-    return {v[0], v[1]};
-  }
-
-  Eigen::Vector3d vec3(const Field& f) const {
-    const auto v = numbers(f, 3);
-    return {v[0], v[1], v[2]};
-  }
-
-  cv::Vec3b color(const Field& f) const {
-    if (!f.node.IsSequence() || f.node.size() != 3) {
-      fail(f, "a colour is a list of 3 integers [r, g, b] from 0 to 255, got " + describe(f.node));
-    }
-    cv::Vec3b c;
-    int k = 0;
-    for (const Field& e : list(f)) {
-      c[k++] = static_cast<std::uint8_t>(integer(e, 0, 255));
-    }
-    return c;
-  }
-
- private:
-  std::string file_;
-};
 
 bool has_suffix(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() &&
@@ -302,22 +60,16 @@ class Loader {
       : r_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   World load(const std::string& text) {
-    YAML::Node root;
-    try {
-      root = YAML::Load(text);
-    } catch (const YAML::ParserException& e) {
-      r_.fail(e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax error: " + e.msg);
-    }
-    if (root.IsNull()) {
+    const YamlField top = r_.document(text);
+    if (top.node.IsNull()) {
       r_.fail(1, "empty world file (it starts with 'bcnav_world: 1')");
     }
-    const Field top{"", root, node_line(root) ? node_line(root) : 1};
-    if (!root.IsMap()) {
-      r_.fail(top, "a world file is a map of keys, got " + Reader::describe(root));
+    if (!top.node.IsMap()) {
+      r_.fail(top, "a world file is a map of keys, got " + describe_yaml(top.node));
     }
     check_version(top);
 
-    const Reader::Map m(
+    const YamlReader::Map m(
         r_, top,
         {"bcnav_world", "name", "description", "role", "ceiling_height", "robot_radius", "textures",
          "floor", "ceiling", "walls", "boxes", "cylinders", "lights", "spawns"});
@@ -331,7 +83,7 @@ class Loader {
       w.description = r_.string(*f);
     }
     {
-      const Field f = m.need("role");
+      const YamlField f = m.need("role");
       const std::string role = r_.string(f);
       if (role != "train" && role != "test") {
         r_.fail(f, "role must be 'train' or 'test', got '" + role + "'");
@@ -339,11 +91,11 @@ class Loader {
       w.test_world = role == "test";
     }
     if (auto f = m.get("ceiling_height")) {
-      w.ceiling_height = r_.positive(*f);
+      w.ceiling_height = length(*f);
     }
     w.robot_radius = kDefaultRobotRadius;
     if (auto f = m.get("robot_radius")) {
-      w.robot_radius = r_.positive(*f);
+      w.robot_radius = length(*f);
     }
 
     read_textures(m.need("textures"), w);
@@ -373,12 +125,19 @@ class Loader {
   }
 
  private:
-  void check_version(const Field& top) {
+  // A length, size or radius: at least 1 mm.
+  double length(const YamlField& f) const {
+    const double v = r_.number(f);
+    if (!(v >= kMinLength)) {
+      r_.fail(f, "must be a positive number of metres (at least 1 mm), got " + fmt(v));
+    }
+    return v;
+  }
+
+  void check_version(const YamlField& top) {
     for (auto it = top.node.begin(); it != top.node.end(); ++it) {
       if (it->first.IsScalar() && it->first.Scalar() == "bcnav_world") {
-        const int key_line = node_line(it->first);
-        const Field f{"bcnav_world", it->second,
-                      it->second.IsNull() ? key_line : node_line(it->second)};
+        const YamlField f = yaml_entry("bcnav_world", it->first, it->second);
         const long v = r_.integer(f, 0, 1L << 30);
         if (v != kWorldFormatVersion) {
           r_.fail(f.line, "unknown format version " + std::to_string(v) +
@@ -392,13 +151,13 @@ class Loader {
                           std::to_string(kWorldFormatVersion) + "'");
   }
 
-  void read_textures(const Field& f, World& w) {
+  void read_textures(const YamlField& f, World& w) {
     if (!f.node.IsMap() || f.node.size() == 0) {
-      r_.fail(
-          f, "expected a map from texture names to texture specs, got " + Reader::describe(f.node));
+      r_.fail(f,
+              "expected a map from texture names to texture specs, got " + describe_yaml(f.node));
     }
     for (auto it = f.node.begin(); it != f.node.end(); ++it) {
-      const int key_line = node_line(it->first);
+      const int key_line = yaml_line(it->first);
       if (!it->first.IsScalar() || it->first.Scalar().empty()) {
         r_.fail(key_line, "textures: a texture name must be a plain, non-empty name");
       }
@@ -407,30 +166,29 @@ class Loader {
         r_.fail(key_line, "textures: texture '" + name + "' defined twice (first on line " +
                               std::to_string(texture_lines_[prev->second]) + ")");
       }
-      const int value_line = it->second.IsNull() ? key_line : node_line(it->second);
-      const Field tf{"textures." + name, it->second, value_line ? value_line : key_line};
-      const Reader::Map tm(r_, tf, {"kind", "colors", "tile", "seed", "file"});
+      const YamlField tf = yaml_entry("textures." + name, it->first, it->second);
+      const YamlReader::Map tm(r_, tf, {"kind", "colors", "tile", "seed", "file"});
       TextureSpec spec;
       spec.name = name;
-      const Field kf = tm.need("kind");
+      const YamlField kf = tm.need("kind");
       const std::string kind = r_.string(kf);
       if (!texture_kind_from_string(kind, spec.kind)) {
         std::vector<std::string> known;
         for (int k = 0; k <= static_cast<int>(TextureKind::kImage); ++k) {
           known.emplace_back(to_string(static_cast<TextureKind>(k)));
         }
-        r_.fail(kf, "unknown texture kind '" + kind + "' (known: " + join(known) + ")");
+        r_.fail(kf, "unknown texture kind '" + kind + "' (known: " + comma_separated(known) + ")");
       }
       if (auto cf = tm.get("colors")) {
         if (spec.kind == TextureKind::kImage) {
           r_.fail(*cf, "an image texture takes no colors");
         }
-        for (const Field& e : r_.list(*cf)) {
+        for (const YamlField& e : r_.list(*cf)) {
           spec.colors.push_back(r_.color(e));
         }
       }
       if (auto sf = tm.get("tile")) {
-        spec.tile_m = r_.positive(*sf);
+        spec.tile_m = length(*sf);
       }
       if (auto sf = tm.get("seed")) {
         spec.seed = static_cast<std::uint32_t>(r_.integer(*sf, 0, 0xffffffffL));
@@ -468,7 +226,7 @@ class Loader {
     }
   }
 
-  TextureId texture_ref(const Field& f) const {
+  TextureId texture_ref(const YamlField& f) const {
     const std::string name = r_.string(f);
     const auto it = texture_ids_.find(name);
     if (it == texture_ids_.end()) {
@@ -476,22 +234,22 @@ class Loader {
       for (const auto& [n, id] : texture_ids_) {
         defined.push_back(n);
       }
-      r_.fail(f, "undefined texture '" + name + "' (defined: " + join(defined) + ")");
+      r_.fail(f, "undefined texture '" + name + "' (defined: " + comma_separated(defined) + ")");
     }
     return it->second;
   }
 
-  double height(const Field& f, const World& w) const {
-    const double h = r_.positive(f);
+  double height(const YamlField& f, const World& w) const {
+    const double h = length(f);
     if (h > w.ceiling_height + 1e-9) {
       r_.fail(f, "height " + fmt(h) + " m is above the ceiling (" + fmt(w.ceiling_height) + " m)");
     }
     return h;
   }
 
-  void read_walls(const Field& f, World& w) {
-    for (const Field& e : r_.list(f)) {
-      const Reader::Map m(r_, e, {"from", "to", "polygon", "closed", "height", "texture"});
+  void read_walls(const YamlField& f, World& w) {
+    for (const YamlField& e : r_.list(f)) {
+      const YamlReader::Map m(r_, e, {"from", "to", "polygon", "closed", "height", "texture"});
       const double h = m.has("height") ? height(m.need("height"), w) : w.ceiling_height;
       const TextureId tex = texture_ref(m.need("texture"));
       if (m.has("polygon")) {
@@ -499,15 +257,15 @@ class Loader {
           r_.fail(e, "a wall is either 'from'/'to' or 'polygon', not both");
         }
         const bool closed = m.has("closed") ? r_.boolean(m.need("closed")) : true;
-        const Field pf = m.need("polygon");
-        const std::vector<Field> pts = r_.list(pf);
+        const YamlField pf = m.need("polygon");
+        const std::vector<YamlField> pts = r_.list(pf);
         const std::size_t need = closed ? 3 : 2;
         if (pts.size() < need) {
           r_.fail(pf, std::string(closed ? "a closed" : "an open") + " polygon needs at least " +
                           std::to_string(need) + " points, got " + std::to_string(pts.size()));
         }
         std::vector<Eigen::Vector2d> p;
-        for (const Field& pt : pts) {
+        for (const YamlField& pt : pts) {
           p.push_back(r_.point(pt));
         }
         const std::size_t edges = closed ? p.size() : p.size() - 1;
@@ -545,12 +303,12 @@ class Loader {
     }
   }
 
-  void read_boxes(const Field& f, World& w) {
-    for (const Field& e : r_.list(f)) {
-      const Reader::Map m(r_, e, {"center", "size", "yaw_deg", "height", "texture"});
+  void read_boxes(const YamlField& f, World& w) {
+    for (const YamlField& e : r_.list(f)) {
+      const YamlReader::Map m(r_, e, {"center", "size", "yaw_deg", "height", "texture"});
       Box b;
       b.center = r_.point(m.need("center"));
-      const Field sf = m.need("size");
+      const YamlField sf = m.need("size");
       const auto size = r_.numbers(sf, 2);
       if (!(size[0] >= kMinLength && size[1] >= kMinLength)) {
         r_.fail(sf, "box sizes must be positive (at least 1 mm), got [" + fmt(size[0]) + ", " +
@@ -567,12 +325,12 @@ class Loader {
     }
   }
 
-  void read_cylinders(const Field& f, World& w) {
-    for (const Field& e : r_.list(f)) {
-      const Reader::Map m(r_, e, {"center", "radius", "height", "texture"});
+  void read_cylinders(const YamlField& f, World& w) {
+    for (const YamlField& e : r_.list(f)) {
+      const YamlReader::Map m(r_, e, {"center", "radius", "height", "texture"});
       Cylinder c;
       c.center = r_.point(m.need("center"));
-      c.radius = r_.positive(m.need("radius"));
+      c.radius = length(m.need("radius"));
       c.height = height(m.need("height"), w);
       c.texture = texture_ref(m.need("texture"));
       c.source.line = e.line;
@@ -580,8 +338,8 @@ class Loader {
     }
   }
 
-  void read_lights(const Field& f, World& w) {
-    const Reader::Map m(r_, f, {"ambient", "points"});
+  void read_lights(const YamlField& f, World& w) {
+    const YamlReader::Map m(r_, f, {"ambient", "points"});
     if (auto af = m.get("ambient")) {
       w.lighting.ambient = r_.vec3(*af);
       if (w.lighting.ambient.minCoeff() < 0.0) {
@@ -589,15 +347,15 @@ class Loader {
       }
     }
     if (auto pf = m.get("points")) {
-      const std::vector<Field> pts = r_.list(*pf);
+      const std::vector<YamlField> pts = r_.list(*pf);
       if (pts.size() > kMaxLights) {
         r_.fail(*pf, "at most " + std::to_string(kMaxLights) + " point lights, got " +
                          std::to_string(pts.size()));
       }
-      for (const Field& e : pts) {
-        const Reader::Map lm(r_, e, {"position", "intensity", "color"});
+      for (const YamlField& e : pts) {
+        const YamlReader::Map lm(r_, e, {"position", "intensity", "color"});
         PointLight l;
-        const Field posf = lm.need("position");
+        const YamlField posf = lm.need("position");
         l.position = r_.vec3(posf);
         if (!(l.position.z() > 0.0 && l.position.z() <= w.ceiling_height)) {
           r_.fail(posf, "a light must hang above the floor and not above the ceiling (z in (0, " +
@@ -620,13 +378,13 @@ class Loader {
     }
   }
 
-  void read_spawns(const Field& f, World& w) {
-    const std::vector<Field> items = r_.list(f);
+  void read_spawns(const YamlField& f, World& w) {
+    const std::vector<YamlField> items = r_.list(f);
     if (items.empty()) {
       r_.fail(f, "no spawns: a world needs at least one spawn pose");
     }
-    for (const Field& e : items) {
-      const Reader::Map m(r_, e, {"x", "y", "yaw_deg"});
+    for (const YamlField& e : items) {
+      const YamlReader::Map m(r_, e, {"x", "y", "yaw_deg"});
       Pose2 p;
       p.x = r_.number(m.need("x"));
       p.y = r_.number(m.need("y"));
@@ -645,7 +403,7 @@ class Loader {
     const double r = w.robot_radius;
     for (std::size_t i = 0; i < w.spawns.size(); ++i) {
       const Pose2& s = w.spawns[i];
-      const Field& f = spawn_fields_[i];
+      const YamlField& f = spawn_fields_[i];
       const std::string where = "spawn at (" + fmt(s.x) + ", " + fmt(s.y) + ")";
       if (s.x < bb[0] || s.y < bb[1] || s.x > bb[2] || s.y > bb[3]) {
         r_.fail(f, where + " lies outside the world bounds [" + fmt(bb[0]) + ", " + fmt(bb[2]) +
@@ -677,11 +435,11 @@ class Loader {
     }
   }
 
-  Reader r_;
+  YamlReader r_;
   std::string base_dir_;
   std::map<std::string, TextureId> texture_ids_;
   std::vector<int> texture_lines_;
-  std::vector<Field> spawn_fields_;
+  std::vector<YamlField> spawn_fields_;
 };
 
 }  // namespace
@@ -734,7 +492,7 @@ World load_world(const std::string& name_or_path) {
   if (!fs::is_regular_file(file, ec)) {
     throw WorldError(name_or_path, 0,
                      "no built-in world of that name in '" + worlds_dir() +
-                         "' (built-in worlds: " + join(builtin_world_names()) + ")");
+                         "' (built-in worlds: " + comma_separated(builtin_world_names()) + ")");
   }
   return load_world_file(file.string());
 }

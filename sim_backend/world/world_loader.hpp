@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "world/world.hpp"
+#include "sim_backend/world/world.hpp"
 
 namespace bcnav::sim {
 

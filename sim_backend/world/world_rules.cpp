@@ -1,12 +1,12 @@
 // The 2 m gap and the spawn clearance rules (world_rules.hpp), over the world's outline: the
 // same geometry the laser, the camera and the contact model read.
-#include "world/world_rules.hpp"
+#include "sim_backend/world/world_rules.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "world/outline.hpp"
+#include "sim_backend/world/outline.hpp"
 
 namespace bcnav::sim {
 

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "world/world.hpp"
+#include "sim_backend/world/world.hpp"
 
 namespace bcnav::sim {
 

@@ -1,25 +1,24 @@
 # Fuzz label: seeded mutation fuzzing that runs briefly in the suite; raise
 # BCNAV_FUZZ_ITERATIONS to run longer.
 bcnav_gtest(test_world_loader_fuzz LABEL fuzz TIMEOUT 300
-  SOURCES world_loader_fuzz_test.cpp
+  SOURCES test_world_loader_fuzz.cpp
   LIBS bcnav_sim_world)
 
 # The weights-file loader: damaged files (bytes, header fields with a valid header checksum,
 # payload values with a valid payload checksum, lengths) load or are refused with a
 # WeightsError, and a refused file never changes the network.
 bcnav_gtest(test_weights_file_fuzz LABEL fuzz TIMEOUT 300
-  SOURCES weights_file_fuzz_test.cpp
+  SOURCES test_weights_file_fuzz.cpp
   LIBS bcnav_nn)
 
 # The MCAP reader (bcnav_mcap), two ways, through one entry point (mcap_reader_fuzz.cpp):
 # (a) test_mcap_reader_fuzz: the project compiler, seeded mutations of Writer-made recordings.
 add_library(bcnav_mcap_fuzz_seeds STATIC mcap_fuzz_seeds.cpp)
-target_include_directories(bcnav_mcap_fuzz_seeds PUBLIC ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(bcnav_mcap_fuzz_seeds PUBLIC bcnav_mcap)
 bcnav_project_target(bcnav_mcap_fuzz_seeds)
 
 bcnav_gtest(test_mcap_reader_fuzz LABEL fuzz TIMEOUT 300
-  SOURCES mcap_reader_fuzz_test.cpp mcap_reader_fuzz.cpp
+  SOURCES test_mcap_reader_fuzz.cpp mcap_reader_fuzz.cpp
   LIBS bcnav_mcap_fuzz_seeds bcnav_mcap)
 
 # (b) mcap_reader_libfuzzer: coverage-guided libFuzzer with ASan+UBSan, the bcnav_mcap sources
@@ -46,7 +45,7 @@ if(BCNAV_CLANGXX)
     OUTPUT ${mcap_fuzzer}
     COMMAND ${BCNAV_CLANGXX} -std=c++20 -g -O1 -fno-omit-frame-pointer
             -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-            -I${CMAKE_SOURCE_DIR}/idl ${CMAKE_CURRENT_SOURCE_DIR}/mcap_reader_fuzz.cpp
+            -I${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/mcap_reader_fuzz.cpp
             ${BCNAV_MCAP_SOURCES} ${BCNAV_FUZZ_ZSTD} ${BCNAV_FUZZ_LZ4} ${BCNAV_FUZZ_Z}
             -o ${mcap_fuzzer}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mcap_reader_fuzz.cpp ${BCNAV_MCAP_SOURCES} ${mcap_headers}

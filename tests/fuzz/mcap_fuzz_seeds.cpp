@@ -1,12 +1,12 @@
 // Seed recordings for fuzzing the MCAP reader (see mcap_fuzz_seeds.hpp). Small chunks (2 KiB)
 // so that a seed of a few KB already has several chunks, message indexes and a full summary.
-#include "fuzz/mcap_fuzz_seeds.hpp"
+#include "tests/fuzz/mcap_fuzz_seeds.hpp"
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
-#include "mcap/mcap.hpp"
+#include "idl/mcap/mcap.hpp"
 
 namespace bcnav::mcap::fuzz {
 
@@ -39,7 +39,8 @@ std::vector<std::uint8_t> record(const std::string& path, Compression c, int mes
 
 }  // namespace
 
-std::vector<std::pair<std::string, std::vector<std::uint8_t>>> seeds(const std::string& scratch_dir) {
+std::vector<std::pair<std::string, std::vector<std::uint8_t>>> seeds(
+    const std::string& scratch_dir) {
   std::filesystem::create_directories(scratch_dir);
   const std::string tmp = scratch_dir + "/seed.tmp";
   std::vector<std::pair<std::string, std::vector<std::uint8_t>>> out;

@@ -10,6 +10,7 @@
 namespace bcnav::mcap::fuzz {
 
 // Named seeds; `scratch_dir` holds the Writer's temporary files.
-std::vector<std::pair<std::string, std::vector<std::uint8_t>>> seeds(const std::string& scratch_dir);
+std::vector<std::pair<std::string, std::vector<std::uint8_t>>> seeds(
+    const std::string& scratch_dir);
 
 }  // namespace bcnav::mcap::fuzz

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "fuzz/mcap_fuzz_seeds.hpp"
+#include "tests/fuzz/mcap_fuzz_seeds.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(dir);
     for (const auto& [name, bytes] : bcnav::mcap::fuzz::seeds(dir.string())) {
       std::ofstream f(dir / name, std::ios::binary | std::ios::trunc);
-      f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      f.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
       if (!f) {
         std::fprintf(stderr, "mcap_fuzz_seeds: cannot write %s\n", (dir / name).c_str());
         return 1;

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "mcap/mcap.hpp"
+#include "idl/mcap/mcap.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // Writes synthetic runs as bcnav-record and the controller would: an MCAP file with the
 // generated types serialized by their PubSubTypes (encapsulation header included), and an
 // event log CSV. Tests build recordings with known answers instead of depending on files (the
-// analysis tests, and bcnav-report's over a synthetic experiment folder).
+// analysis tests, bcnav-report's over a synthetic experiment folder, bcnav-train's).
 #pragma once
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,10 +19,11 @@
 #include "bcnav_msgs/CameraFramePubSubTypes.h"
 #include "bcnav_msgs/ContactPubSubTypes.h"
 #include "bcnav_msgs/DriveCommandPubSubTypes.h"
+#include "bcnav_msgs/LaserScanPubSubTypes.h"
 #include "bcnav_msgs/Pose2DPubSubTypes.h"
 #include "bcnav_msgs/SimTickPubSubTypes.h"
-#include "mcap/mcap.hpp"
-#include "support/cdr.hpp"
+#include "idl/mcap/mcap.hpp"
+#include "tests/support/cdr.hpp"
 
 namespace bcnav::test {
 
@@ -31,7 +33,11 @@ inline std::int64_t ns(double s) {
 
 class McapRun {
  public:
-  explicit McapRun(const std::string& path) : w_(path, options()) {}
+  // Small chunks, so that a cut file keeps some; uncompressed unless asked (bcnav-record's
+  // default is zstd).
+  explicit McapRun(const std::string& path,
+                   mcap::Compression compression = mcap::Compression::kNone)
+      : w_(path, options(compression)) {}
   ~McapRun() { w_.close(); }
 
   void tick(double t) {
@@ -41,7 +47,20 @@ class McapRun {
     m.clock_mode(msg::CLOCK_MODE_LOCKSTEP);
     put("bcnav/clock", "bcnav::msg::SimTick", to_cdr<msg::SimTickPubSubType>(m));
   }
-  void pose(double t, double x, double y, double yaw, double v) {
+  // A full turn of rays, ray i at i * 2 pi / n counter-clockwise from ahead.
+  void scan(double t, const std::vector<float>& ranges, float range_max = 10.0f) {
+    if (!scan_) scan_ = std::make_unique<msg::LaserScan>();
+    scan_->header().stamp_ns(ns(t));
+    scan_->angle_min_rad(0.0f);
+    scan_->angle_increment_rad(
+        static_cast<float>(2.0 * std::numbers::pi / static_cast<double>(ranges.size())));
+    scan_->range_min_m(0.05f);
+    scan_->range_max_m(range_max);
+    scan_->count(static_cast<std::uint32_t>(ranges.size()));
+    std::copy(ranges.begin(), ranges.end(), scan_->ranges_m().begin());
+    put("bcnav/scan", "bcnav::msg::LaserScan", to_cdr<msg::LaserScanPubSubType>(*scan_));
+  }
+  void pose(double t, double x, double y, double yaw, double v = 0) {
     msg::Pose2D m;
     m.header().stamp_ns(ns(t));
     m.x_m(x);
@@ -79,25 +98,27 @@ class McapRun {
     m.count(static_cast<std::uint8_t>(predicted.size()));
     put("bcnav/activations", "bcnav::msg::Activations", to_cdr<msg::ActivationsPubSubType>(m));
   }
-  // An RGB8 frame, rows packed (3 * width bytes each).
-  void camera(double t, std::uint16_t width, std::uint16_t height,
-              const std::vector<std::uint8_t>& rgb) {
+  // A frame of 3-byte pixels (RGB8 unless told), rows packed (3 * width bytes each); the rest
+  // of the message's buffer zero.
+  void camera(double t, int width, int height, const std::vector<std::uint8_t>& rgb,
+              std::uint8_t encoding = msg::ENCODING_RGB8) {
     if (!frame_) frame_ = std::make_unique<msg::CameraFrame>();  // 192 KiB: not on the stack
     frame_->header().stamp_ns(ns(t));
-    frame_->width(width);
-    frame_->height(height);
+    frame_->width(static_cast<std::uint16_t>(width));
+    frame_->height(static_cast<std::uint16_t>(height));
     frame_->step_bytes(static_cast<std::uint16_t>(3 * width));
-    frame_->encoding(msg::ENCODING_RGB8);
+    frame_->encoding(encoding);
     if (rgb.size() > frame_->data().size()) throw std::invalid_argument("camera frame too large");
+    std::fill(frame_->data().begin(), frame_->data().end(), std::uint8_t{0});
     std::copy(rgb.begin(), rgb.end(), frame_->data().begin());
     put("bcnav/camera", "bcnav::msg::CameraFrame", to_cdr<msg::CameraFramePubSubType>(*frame_));
   }
 
  private:
-  static mcap::WriterOptions options() {
+  static mcap::WriterOptions options(mcap::Compression compression) {
     mcap::WriterOptions o;
-    o.compression = mcap::Compression::kNone;
-    o.chunk_bytes = 1024;  // several chunks, so a cut file keeps some
+    o.compression = compression;
+    o.chunk_bytes = 1024;
     return o;
   }
   void put(const std::string& topic, const std::string& type,
@@ -112,6 +133,7 @@ class McapRun {
   }
   mcap::Writer w_;
   std::unique_ptr<msg::CameraFrame> frame_;
+  std::unique_ptr<msg::LaserScan> scan_;
   std::map<std::string, std::uint16_t> channels_;
   std::uint64_t log_ns_ = 1'700'000'000'000'000'000ULL;
   std::uint32_t seq_ = 0;

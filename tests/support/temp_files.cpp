@@ -1,4 +1,4 @@
-#include "support/temp_files.hpp"
+#include "tests/support/temp_files.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

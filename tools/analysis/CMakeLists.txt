@@ -6,9 +6,10 @@ add_library(bcnav_analysis STATIC
   track_loader.cpp   # MCAP + event log -> Track
   metrics.cpp        # per-episode metrics, floor grid and coverage
   blocked_ahead.cpp  # the driving policy's blocked-ahead test on targets vs predictions
-  results.cpp        # aggregation, targets, claims; results.json/.md and the terminal table
+  results.cpp        # aggregation, targets, claims
+  results_json.cpp   # results.json: one writer and one reader
+  results_tables.cpp # results.md and the terminal table
   )
-target_include_directories(bcnav_analysis PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 # bcnav_sim_world is public: metrics.hpp takes a sim::World (world/world.hpp). bcnav_nav: the
 # policies' config structs and front-cell selection, which the blocked-ahead test uses.
 target_link_libraries(bcnav_analysis PUBLIC nlohmann_json::nlohmann_json bcnav_sim_world

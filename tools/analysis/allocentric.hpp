@@ -13,7 +13,7 @@ namespace bcnav::tools::analysis {
 enum class Compass : int { kEast = 0, kNorth = 1, kWest = 2, kSouth = 3 };
 
 inline constexpr std::array<Compass, 4> kCompassDirections = {Compass::kEast, Compass::kNorth,
-                                                             Compass::kWest, Compass::kSouth};
+                                                              Compass::kWest, Compass::kSouth};
 
 inline double compass_angle_rad(Compass c) {
   return static_cast<int>(c) * (std::numbers::pi / 2.0);
@@ -21,10 +21,14 @@ inline double compass_angle_rad(Compass c) {
 
 inline const char* compass_name(Compass c) {
   switch (c) {
-    case Compass::kEast: return "E";
-    case Compass::kNorth: return "N";
-    case Compass::kWest: return "W";
-    case Compass::kSouth: return "S";
+    case Compass::kEast:
+      return "E";
+    case Compass::kNorth:
+      return "N";
+    case Compass::kWest:
+      return "W";
+    case Compass::kSouth:
+      return "S";
   }
   return "?";
 }
@@ -44,7 +48,8 @@ inline int egocentric_cell_for_direction(double phi_rad, double yaw_rad, int d) 
 inline std::array<int, 4> compass_cells(double yaw_rad, int d) {
   std::array<int, 4> out{};
   for (Compass c : kCompassDirections) {
-    out[static_cast<std::size_t>(c)] = egocentric_cell_for_direction(compass_angle_rad(c), yaw_rad, d);
+    out[static_cast<std::size_t>(c)] =
+        egocentric_cell_for_direction(compass_angle_rad(c), yaw_rad, d);
   }
   return out;
 }

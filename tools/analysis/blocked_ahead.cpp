@@ -1,7 +1,7 @@
 // The policies' "blocked ahead" tests on recorded activations: the cells and thresholds are read
 // from nav::ClearancePolicyConfig and nav::CnnPaperPolicyConfig (defaults, as the controller
 // runs them) and the front cells from nav::is_front_cell, the policies' own selection.
-#include "analysis/blocked_ahead.hpp"
+#include "tools/analysis/blocked_ahead.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,8 @@
 #include <limits>
 #include <numbers>
 
-#include "nav/clearance_policy.hpp"
-#include "nav/cnn_paper_policy.hpp"
+#include "firmware_like/nav/clearance_policy.hpp"
+#include "firmware_like/nav/cnn_paper_policy.hpp"
 
 namespace bcnav::tools::analysis {
 namespace {
@@ -63,9 +63,12 @@ BlockedAheadRule blocked_ahead_rule(std::string_view policy, std::string_view ce
 
 std::string blocked_ahead_rule_name(BlockedAheadRule rule) {
   switch (rule) {
-    case BlockedAheadRule::kClearance: return "clearance";
-    case BlockedAheadRule::kPaper: return "paper";
-    case BlockedAheadRule::kNone: break;
+    case BlockedAheadRule::kClearance:
+      return "clearance";
+    case BlockedAheadRule::kPaper:
+      return "paper";
+    case BlockedAheadRule::kNone:
+      break;
   }
   return "";
 }
@@ -89,7 +92,8 @@ std::string blocked_ahead_rule_text(BlockedAheadRule rule) {
                     c.front_cells_half_angle_rad * 180.0 / std::numbers::pi);
       return b;
     }
-    case BlockedAheadRule::kNone: break;
+    case BlockedAheadRule::kNone:
+      break;
   }
   return "none: the prediction does not drive";
 }
@@ -109,7 +113,8 @@ void add_counts(BlockedAheadCounts& sum, const BlockedAheadCounts& more) {
   sum.false_blocked += more.false_blocked;
 }
 
-BlockedAheadCounts count_blocked_ahead(BlockedAheadRule rule, const std::vector<FrameSample>& frames) {
+BlockedAheadCounts count_blocked_ahead(BlockedAheadRule rule,
+                                       const std::vector<FrameSample>& frames) {
   BlockedAheadCounts c;
   if (rule == BlockedAheadRule::kNone) return c;
   for (const FrameSample& f : frames) {

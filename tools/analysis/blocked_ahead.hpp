@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "analysis/track.hpp"
+#include "tools/analysis/track.hpp"
 
 namespace bcnav::tools::analysis {
 
@@ -51,7 +51,8 @@ struct BlockedAheadCounts {
 void add_counts(BlockedAheadCounts& sum, const BlockedAheadCounts& more);
 
 // The counts over `frames` (frames with count <= 0 are skipped); all zero for kNone.
-BlockedAheadCounts count_blocked_ahead(BlockedAheadRule rule, const std::vector<FrameSample>& frames);
+BlockedAheadCounts count_blocked_ahead(BlockedAheadRule rule,
+                                       const std::vector<FrameSample>& frames);
 
 // Fractions of the counts; NaN when the denominator is 0 (nothing to decide, or no truly
 // blocked / truly open frame).

@@ -1,11 +1,11 @@
-#include "analysis/manifest.hpp"
+#include "tools/analysis/manifest.hpp"
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "analysis/json_file.hpp"
+#include "tools/analysis/json_file.hpp"
 
 namespace bcnav::tools::analysis {
 
@@ -19,9 +19,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(RunEntry, id, variant, cells, po
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Manifest, protocol, segment_s, cycles,
                                                 test_episode_s, test_episodes_per_world,
                                                 train_worlds, test_worlds, variants, seeds, infer,
-                                                policy, domain, command, started_utc,
-                                                bcnav_version, bcnav_revision, fastdds_version,
-                                                opencv_version, simbody_version, runs)
+                                                policy, domain, command, started_utc, bcnav_version,
+                                                bcnav_revision, fastdds_version, opencv_version,
+                                                simbody_version, runs)
 
 void write_manifest(const Manifest& m, const std::string& path) {
   // Written next to the target and renamed over it: a reader (or a crash) never sees half.

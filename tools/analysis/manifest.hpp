@@ -20,9 +20,9 @@ struct RunEntry {
   std::string policy;   // the driver in CNN modes: paper | clearance | laser | blind
   std::string infer;    // float | int8
   std::uint64_t seed = 1;
-  std::string phase;    // "train" | "test"
-  int cycle = 0;        // training cycle 1..3; 0 for test runs
-  std::string mode;     // the controller's --mode: train-laser | train-cnn | test
+  std::string phase;       // "train" | "test"
+  int cycle = 0;           // training cycle 1..3; 0 for test runs
+  std::string mode;        // the controller's --mode: train-laser | train-cnn | test
   std::string world;       // the world's name
   std::string world_path;  // what bcnav-sim was given (a built-in name or a file)
   int spawn = 0;
@@ -30,32 +30,32 @@ struct RunEntry {
   double duration_s = 0;  // simulated seconds asked for
   // Files, relative to the experiment folder; empty when not produced.
   std::string dir;
-  std::string recording;         // MCAP written by bcnav-record
-  std::string event_log;         // the controller's --log CSV
-  std::string controller_stats;  // the controller's --stats JSON
-  std::string sim_stats;         // bcnav-sim's --stats JSON
-  std::string weights_in;        // loaded by the controller (empty: fresh network)
-  std::string weights_out;       // saved by the controller at the end
+  std::string recording;           // MCAP written by bcnav-record
+  std::string event_log;           // the controller's --log CSV
+  std::string controller_stats;    // the controller's --stats JSON
+  std::string sim_stats;           // bcnav-sim's --stats JSON
+  std::string weights_in;          // loaded by the controller (empty: fresh network)
+  std::string weights_out;         // saved by the controller at the end
   std::string status = "pending";  // pending | done | failed | interrupted
   std::string error;               // for failed / interrupted: which process, what happened
   double wall_s = 0;
 };
 
 struct Manifest {
-  std::string protocol;                // "paper", "default", "smoke", or "custom"
-  double segment_s = 0;                // T: simulated seconds per training world and cycle
-  int cycles = 3;                      // cycles 1..cycles-1 laser-driven, the last CNN-driven
-  double test_episode_s = 0;           // simulated seconds per test episode
+  std::string protocol;       // "paper", "default", "smoke", or "custom"
+  double segment_s = 0;       // T: simulated seconds per training world and cycle
+  int cycles = 3;             // cycles 1..cycles-1 laser-driven, the last CNN-driven
+  double test_episode_s = 0;  // simulated seconds per test episode
   int test_episodes_per_world = 1;
   std::vector<std::string> train_worlds;  // as given to bcnav-sim
   std::vector<std::string> test_worlds;
-  std::vector<std::string> variants;      // cell kinds trained and tested: b8, b12, ...
+  std::vector<std::string> variants;  // cell kinds trained and tested: b8, b12, ...
   std::vector<std::uint64_t> seeds;
   std::string infer = "float";
-  std::string policy;                     // the CNN driver of the variants
+  std::string policy;  // the CNN driver of the variants
   int domain = 0;
-  std::string command;                    // the command line that ran it
-  std::string started_utc;                // ISO 8601
+  std::string command;      // the command line that ran it
+  std::string started_utc;  // ISO 8601
   // Versions: bcnav (version and git revision), the middleware and the libraries.
   std::string bcnav_version, bcnav_revision, fastdds_version, opencv_version, simbody_version;
   std::vector<RunEntry> runs;

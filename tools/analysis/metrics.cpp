@@ -1,6 +1,6 @@
 // Per-episode metrics: prediction errors recomputed from the recorded arrays, driving figures
 // from the poses and contacts, coverage on a grid of the world's reachable free floor.
-#include "analysis/metrics.hpp"
+#include "tools/analysis/metrics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <limits>
 #include <numbers>
 
-#include "nav/cnn_paper_policy.hpp"
-#include "world/outline.hpp"
+#include "firmware_like/nav/cnn_paper_policy.hpp"
+#include "sim_backend/world/outline.hpp"
 
 namespace bcnav::tools::analysis {
 
@@ -127,10 +127,14 @@ Coverage floor_coverage(const FloorGrid& grid, const std::vector<PoseSample>& po
   const double r = grid.robot_radius_m;
   // Each step of the trajectory is a segment; mark the cells whose centre is within r of it.
   auto mark_segment = [&](double ax, double ay, double bx, double by) {
-    const int ix0 = std::max(0, static_cast<int>(std::floor((std::min(ax, bx) - r - grid.x0_m) / grid.cell_m)));
-    const int ix1 = std::min(grid.nx - 1, static_cast<int>(std::ceil((std::max(ax, bx) + r - grid.x0_m) / grid.cell_m)));
-    const int iy0 = std::max(0, static_cast<int>(std::floor((std::min(ay, by) - r - grid.y0_m) / grid.cell_m)));
-    const int iy1 = std::min(grid.ny - 1, static_cast<int>(std::ceil((std::max(ay, by) + r - grid.y0_m) / grid.cell_m)));
+    const int ix0 =
+        std::max(0, static_cast<int>(std::floor((std::min(ax, bx) - r - grid.x0_m) / grid.cell_m)));
+    const int ix1 = std::min(
+        grid.nx - 1, static_cast<int>(std::ceil((std::max(ax, bx) + r - grid.x0_m) / grid.cell_m)));
+    const int iy0 =
+        std::max(0, static_cast<int>(std::floor((std::min(ay, by) - r - grid.y0_m) / grid.cell_m)));
+    const int iy1 = std::min(
+        grid.ny - 1, static_cast<int>(std::ceil((std::max(ay, by) + r - grid.y0_m) / grid.cell_m)));
     const double dx = bx - ax, dy = by - ay;
     const double len2 = dx * dx + dy * dy;
     for (int iy = iy0; iy <= iy1; ++iy) {
@@ -169,8 +173,8 @@ EpisodeMetrics compute_episode_metrics(const Track& track, const FloorGrid& grid
   d = std::min(d, kMaxCells);
   m.cell_count = d;
   m.front = front_cells(d, options.front_half_angle_deg);
-  std::vector<double> err2(static_cast<std::size_t>(d), 0.0), tsum(static_cast<std::size_t>(d), 0.0),
-      tsum2(static_cast<std::size_t>(d), 0.0);
+  std::vector<double> err2(static_cast<std::size_t>(d), 0.0),
+      tsum(static_cast<std::size_t>(d), 0.0), tsum2(static_cast<std::size_t>(d), 0.0);
   std::vector<int> n_cell(static_cast<std::size_t>(d), 0);
   double mse_sum = 0.0, stored_sum = 0.0, front_sum = 0.0;
   int front_n = 0;

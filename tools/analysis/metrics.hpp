@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "analysis/blocked_ahead.hpp"
-#include "analysis/track.hpp"
-#include "world/world.hpp"
+#include "sim_backend/world/world.hpp"
+#include "tools/analysis/blocked_ahead.hpp"
+#include "tools/analysis/track.hpp"
 
 namespace bcnav::tools::analysis {
 
@@ -66,15 +66,16 @@ double path_length_m(const std::vector<PoseSample>& poses);
 // place, at zero forward speed, exactly while blocked).
 double blocked_seconds(const std::vector<PoseSample>& poses, double threshold_mps = 0.05);
 // The same on the commanded speed (bcnav/drive linear_mps, stop flag counts as blocked).
-double commanded_blocked_seconds(const std::vector<DriveSample>& drives, double threshold_mps = 0.05);
+double commanded_blocked_seconds(const std::vector<DriveSample>& drives,
+                                 double threshold_mps = 0.05);
 
 struct EpisodeMetrics {
   double duration_s = 0;
   // Prediction (frames with count > 0).
   int frames = 0;
   int cell_count = 0;
-  double mse = 0;          // mean over frames of frame_mse
-  double stored_mse = 0;   // mean of the controller's own per-frame loss (cross-check)
+  double mse = 0;                    // mean over frames of frame_mse
+  double stored_mse = 0;             // mean of the controller's own per-frame loss (cross-check)
   std::vector<double> per_cell_mse;  // cell_count entries, mean over frames
   std::vector<int> front;            // the front cells used
   double front_mse = 0;              // mean over frames and front cells

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "analysis/manifest.hpp"
-#include "analysis/metrics.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/analysis/metrics.hpp"
 
 namespace bcnav::tools::analysis {
 
@@ -69,7 +69,7 @@ struct GroupResult {
   // Against the laser baseline in the same episodes (same seed, world and episode index; the
   // group's episodes without a laser counterpart are left out of these). NaN without any.
   int laser_episodes = 0;  // episodes matched with a laser episode
-  double laser_coverage = std::numeric_limits<double>::quiet_NaN();  // mean over the matched
+  double laser_coverage = std::numeric_limits<double>::quiet_NaN();     // mean over the matched
   double coverage_vs_laser = std::numeric_limits<double>::quiet_NaN();  // mean coverage / laser's
   double laser_blocked_fraction = std::numeric_limits<double>::quiet_NaN();
   // Blocked fraction over the matched episodes minus the laser's (x 100: percentage points).
@@ -96,11 +96,11 @@ struct TrainingResult {
 // One target of the issue, for one variant, with the measured value.
 struct TargetCheck {
   std::string variant;
-  std::string metric;     // a GroupResult field: "contacts_per_100m", "collision_free_fraction",
-                          // "coverage_vs_laser", "blocked_vs_laser", "cell0_mse",
-                          // "blocked_ahead_right", "front_mse", "mse" (below the mean baseline)
-  std::string target;     // e.g. "<= 1"
-  double measured = 0;    // NaN when not evaluated
+  std::string metric;      // a GroupResult field: "contacts_per_100m", "collision_free_fraction",
+                           // "coverage_vs_laser", "blocked_vs_laser", "cell0_mse",
+                           // "blocked_ahead_right", "front_mse", "mse" (below the mean baseline)
+  std::string target;      // e.g. "<= 1"
+  double measured = 0;     // NaN when not evaluated
   bool evaluated = false;  // false: no test episode of this variant, or the value is not
                            // measured (NaN: no frames, no laser episodes to compare with)
   bool pass = false;
@@ -130,9 +130,10 @@ struct Results {
 };
 
 // Reads every finished run of `m` (paths relative to `experiment_dir`). Runs that failed or
-// did not finish are listed as such, never silently dropped.
+// did not finish are listed as such, never silently dropped (results.cpp).
 Results compute_results(const Manifest& m, const std::string& experiment_dir);
-// results.json and results.md into `experiment_dir`.
+// results.json and results.md (format_results_markdown) into `experiment_dir`
+// (results_json.cpp, as read_results).
 //
 // results.json holds every field of `Results`, one writer and one reader for both. JSON has
 // no NaN and no infinity, so a double that is not finite is written as null (NaN: no value,
@@ -147,6 +148,9 @@ void write_results(const Results& r, const std::string& experiment_dir);
 // std::runtime_error naming the file and what is wrong (cannot open, not JSON, a field
 // missing or of the wrong type).
 Results read_results(const std::string& results_json);
+// The text of results.md: the tables, targets, claims, training and definitions
+// (results_tables.cpp, as the terminal table).
+std::string format_results_markdown(const Results& r);
 // The table printed at the end of bcnav-experiment (plain text, fits 120 columns).
 std::string format_results_table(const Results& r);
 

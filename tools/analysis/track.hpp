@@ -56,7 +56,7 @@ struct Track {
   std::vector<ContactEvent> contacts;
   std::vector<FrameSample> frames;
   std::vector<TrainSample> training;
-  int interventions = 0;  // safety-layer take-overs (event log)
+  int interventions = 0;                     // safety-layer take-overs (event log)
   std::vector<double> intervention_times_s;  // when each intervention row was logged
   int logged_contacts = -1;  // the controller's own count (last event-log contact row's v0);
                              // -1 when the log has no contact row; a cross-check of contacts

@@ -12,7 +12,6 @@
 #include <string_view>
 #include <type_traits>
 
-#include "analysis/track.hpp"
 #include "bcnav_msgs/ActivationsPubSubTypes.h"
 #include "bcnav_msgs/ContactPubSubTypes.h"
 #include "bcnav_msgs/DriveCommandPubSubTypes.h"
@@ -20,18 +19,25 @@
 #include "bcnav_msgs/SimTickPubSubTypes.h"
 #include "hal/replay/cdr_decode.hpp"
 #include "hal/replay/mcap_source.hpp"
+#include "tools/analysis/track.hpp"
 
 namespace bcnav::tools::analysis {
 namespace {
 
 const char* cells_name(std::uint8_t cells) {
   switch (cells) {
-    case msg::CELLS_B8: return "b8";
-    case msg::CELLS_B12: return "b12";
-    case msg::CELLS_B24: return "b24";
-    case msg::CELLS_G24: return "g24";
-    case msg::CELLS_HD12: return "hd12";
-    default: return "";
+    case msg::CELLS_B8:
+      return "b8";
+    case msg::CELLS_B12:
+      return "b12";
+    case msg::CELLS_B24:
+      return "b24";
+    case msg::CELLS_G24:
+      return "g24";
+    case msg::CELLS_HD12:
+      return "hd12";
+    default:
+      return "";
   }
 }
 
@@ -52,7 +58,7 @@ void read_recording(const std::string& path, Raw& raw, std::vector<std::string>&
     throw std::runtime_error("recording " + path + ": no such file");
   }
   try {
-    replay::McapSource source(path);
+    hal::replay::McapSource source(path);
     msg::Pose2DPubSubType pose_type;
     msg::DriveCommandPubSubType drive_type;
     msg::ContactPubSubType contact_type;
@@ -63,11 +69,11 @@ void read_recording(const std::string& path, Raw& raw, std::vector<std::string>&
     msg::Contact contact;
     msg::Activations act;
     msg::SimTick tick;
-    source.read([&](const replay::RecordedMessage& m) {
+    source.read([&](const hal::replay::RecordedMessage& m) {
       // One undecodable message is damage, not the end of the run: the rest is still usable.
       try {
         if (m.topic == "bcnav/pose") {
-          replay::decode_cdr(pose_type, path, m, pose);
+          hal::replay::decode_cdr(pose_type, path, m, pose);
           PoseSample p;
           p.x_m = pose.x_m();
           p.y_m = pose.y_m();
@@ -75,14 +81,14 @@ void read_recording(const std::string& path, Raw& raw, std::vector<std::string>&
           p.forward_mps = pose.forward_mps();
           raw.poses.emplace_back(pose.header().stamp_ns(), p);
         } else if (m.topic == "bcnav/drive") {
-          replay::decode_cdr(drive_type, path, m, drive);
+          hal::replay::decode_cdr(drive_type, path, m, drive);
           DriveSample d;
           d.linear_mps = drive.linear_mps();
           d.angular_rps = drive.angular_rps();
           d.stop = (drive.flags() & msg::DRIVE_FLAG_STOP) != 0;
           raw.drives.emplace_back(drive.header().stamp_ns(), d);
         } else if (m.topic == "bcnav/contact") {
-          replay::decode_cdr(contact_type, path, m, contact);
+          hal::replay::decode_cdr(contact_type, path, m, contact);
           if (contact.phase() == msg::CONTACT_BEGIN) {  // ongoing/end samples are the same contact
             ContactEvent c;
             c.x_m = contact.point_x_m();
@@ -91,7 +97,7 @@ void read_recording(const std::string& path, Raw& raw, std::vector<std::string>&
             raw.contacts.emplace_back(contact.header().stamp_ns(), c);
           }
         } else if (m.topic == "bcnav/activations") {
-          replay::decode_cdr(act_type, path, m, act);
+          hal::replay::decode_cdr(act_type, path, m, act);
           FrameSample f;
           f.count = std::min<int>(act.count(), kMaxCells);
           for (int i = 0; i < kMaxCells; ++i) {
@@ -105,21 +111,21 @@ void read_recording(const std::string& path, Raw& raw, std::vector<std::string>&
           }
           raw.frames.emplace_back(act.header().stamp_ns(), f);
         } else if (m.topic == "bcnav/clock") {
-          replay::decode_cdr(tick_type, path, m, tick);
+          hal::replay::decode_cdr(tick_type, path, m, tick);
           const std::int64_t s = tick.header().stamp_ns();
           if (!raw.first_tick_ns || s < *raw.first_tick_ns) raw.first_tick_ns = s;
           if (!raw.last_tick_ns || s > *raw.last_tick_ns) raw.last_tick_ns = s;
         }
-      } catch (const replay::ReplayError& e) {
+      } catch (const hal::replay::ReplayError& e) {
         damage.emplace_back(e.what());
       }
       return true;
     });
-    for (const replay::SourceDamage& d : source.damage()) {
+    for (const hal::replay::SourceDamage& d : source.damage()) {
       damage.push_back("recording " + path + ": at byte " + std::to_string(d.offset) + ": " +
                        d.what);
     }
-  } catch (const replay::ReplayError& e) {
+  } catch (const hal::replay::ReplayError& e) {
     // The replay core's messages already name the file.
     throw std::runtime_error(e.what());
   }
@@ -198,8 +204,8 @@ void read_event_log(const std::string& path, std::int64_t t0_ns, Track& track) {
           rest = {};
           continue;
         }
-        throw std::runtime_error("event log " + path + ": line " + std::to_string(line_no) +
-                                 ": " + std::to_string(i + 1) +
+        throw std::runtime_error("event log " + path + ": line " + std::to_string(line_no) + ": " +
+                                 std::to_string(i + 1) +
                                  " fields, expected 8 (kind,stamp_ns,tick,v0,v1,v2,v3,text)");
       }
       f[i] = rest.substr(0, comma);
@@ -265,8 +271,8 @@ Track load_track(const std::string& recording, const std::string& event_log) {
   // Time zero: the first tick of the simulation clock, or the first pose without a clock.
   const std::int64_t t0 = raw.first_tick_ns ? std::min(*raw.first_tick_ns, raw.poses.front().first)
                                             : raw.poses.front().first;
-  const std::int64_t t_end =
-      raw.last_tick_ns ? std::max(*raw.last_tick_ns, raw.poses.back().first) : raw.poses.back().first;
+  const std::int64_t t_end = raw.last_tick_ns ? std::max(*raw.last_tick_ns, raw.poses.back().first)
+                                              : raw.poses.back().first;
   track.t0_ns = t0;
   track.duration_s = static_cast<double>(t_end - t0) * 1e-9;
   auto rel = [t0](std::int64_t s) { return static_cast<double>(s - t0) * 1e-9; };

@@ -7,9 +7,9 @@
 #include <atomic>
 #include <thread>
 
-#include "node/sim_node.hpp"
+#include "sim_backend/node/sim_node.hpp"
+#include "sim_backend/world/world_loader.hpp"
 #include "tools/drive_script/lockstep_peer.hpp"
-#include "world/world_loader.hpp"
 
 namespace {
 

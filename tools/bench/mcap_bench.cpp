@@ -51,10 +51,10 @@
 #include <string>
 #include <vector>
 
-#include "mcap/mcap.hpp"
-#include "simulation/simulation.hpp"
-#include "wire/schema_text.hpp"
-#include "wire/topics.hpp"
+#include "idl/mcap/mcap.hpp"
+#include "idl/wire/schema_text.hpp"
+#include "idl/wire/topics.hpp"
+#include "sim_backend/simulation/simulation.hpp"
 
 namespace {
 

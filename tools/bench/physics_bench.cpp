@@ -12,7 +12,7 @@
 
 #include <cstdint>
 
-#include "physics/robot.hpp"
+#include "sim_backend/physics/robot.hpp"
 
 namespace bcnav::sim {
 namespace {

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "sensors/camera.hpp"
-#include "sensors/laser.hpp"
-#include "world/outline.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/sensors/camera.hpp"
+#include "sim_backend/sensors/laser.hpp"
+#include "sim_backend/world/outline.hpp"
+#include "sim_backend/world/world_loader.hpp"
 
 namespace {
 

@@ -4,5 +4,4 @@
 add_library(bcnav_process STATIC
   child.cpp          # Child: start, poll, wait, stop, log tail
   domain_claim.cpp)  # claim_domain: a lock-file claimed DDS domain in a range
-target_include_directories(bcnav_process PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 bcnav_project_target(bcnav_process)

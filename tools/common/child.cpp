@@ -1,4 +1,4 @@
-#include "common/child.hpp"
+#include "tools/common/child.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -91,6 +91,11 @@ bool Child::wait_for(std::chrono::milliseconds timeout) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return true;
+}
+
+std::optional<int> Child::wait(std::chrono::milliseconds timeout) {
+  if (!wait_for(timeout)) return std::nullopt;
+  return *status_;
 }
 
 void Child::signal(int sig) const {

@@ -39,6 +39,8 @@ class Child {
   std::string describe_status() const;
   // Waits up to `timeout`; true when it has exited.
   bool wait_for(std::chrono::milliseconds timeout);
+  // Waits up to `timeout`: status() once it has exited, nullopt while it still runs.
+  std::optional<int> wait(std::chrono::milliseconds timeout);
   // Does nothing once it has been reaped (its pid may belong to another process by then).
   void signal(int sig) const;
   // SIGINT, then SIGKILL after `grace`; always reaps. True if it exited within the grace.

@@ -1,4 +1,4 @@
-#include "common/domain_claim.hpp"
+#include "tools/common/domain_claim.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>

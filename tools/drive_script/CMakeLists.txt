@@ -1,7 +1,8 @@
 # A lockstep peer of bcnav-sim (library, used by tests and benchmarks) and bcnav-drive-script.
 add_library(bcnav_lockstep_peer STATIC lockstep_peer.cpp)
-target_include_directories(bcnav_lockstep_peer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(bcnav_lockstep_peer PUBLIC bcnav_msgs PRIVATE bcnav_wire)
+# The answer-repeat rule is the DDS board's (hal/dds/answer_repeat.hpp): bcnav_lockstep_rules.
+target_link_libraries(bcnav_lockstep_peer PUBLIC bcnav_msgs bcnav_lockstep_rules
+                      PRIVATE bcnav_wire)
 bcnav_project_target(bcnav_lockstep_peer)
 
 add_executable(bcnav-drive-script main.cpp)

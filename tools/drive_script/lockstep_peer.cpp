@@ -3,17 +3,9 @@
 #include <algorithm>
 #include <random>
 
-#include "bcnav_msgs/CameraFramePubSubTypes.h"
-#include "bcnav_msgs/ContactPubSubTypes.h"
-#include "bcnav_msgs/DriveCommandPubSubTypes.h"
-#include "bcnav_msgs/LaserScanPubSubTypes.h"
-#include "bcnav_msgs/Pose2DPubSubTypes.h"
-#include "bcnav_msgs/SimTickPubSubTypes.h"
-#include "wire/participant.hpp"
+#include "idl/wire/endpoints.hpp"
 
 namespace bcnav::tools {
-
-using wire::TopicId;
 
 namespace {
 
@@ -39,65 +31,22 @@ auto find_stamp(Q& q, std::int64_t stamp) {
 
 }  // namespace
 
-struct LockstepPeer::Dds {
-  Dds(LockstepPeer& peer, const Options& o)
-      : participant({.domain = o.domain, .name = "bcnav-lockstep-peer"}),
-        drive(participant, TopicId::kDrive),
-        clock(participant, TopicId::kClock,
-              [&peer](const msg::SimTick& t, const wire::dds::SampleInfo&) { peer.on_tick(t); }),
-        scan(participant, TopicId::kScan,
-             [&peer](const msg::LaserScan& s, const wire::dds::SampleInfo&) {
-               std::lock_guard lock(peer.mutex_);
-               peer.check_seq(kScan, s.header().seq());
-               ++peer.stats_.scans;
-               keep_bounded(peer.scans_, msg::LaserScan(s));
-               peer.cv_.notify_all();
-             }),
-        pose(participant, TopicId::kPose,
-             [&peer](const msg::Pose2D& p, const wire::dds::SampleInfo&) {
-               std::lock_guard lock(peer.mutex_);
-               peer.check_seq(kPose, p.header().seq());
-               ++peer.stats_.poses;
-               keep_bounded(peer.poses_, msg::Pose2D(p));
-               peer.cv_.notify_all();
-             }),
-        contact(participant, TopicId::kContact,
-                [&peer](const msg::Contact& c, const wire::dds::SampleInfo&) {
-                  std::lock_guard lock(peer.mutex_);
-                  peer.check_seq(kContact, c.header().seq());
-                  ++peer.stats_.contacts;
-                  peer.contacts_.push_back(c);
-                  peer.cv_.notify_all();
-                }) {
-    if (o.want_camera) {
-      camera = std::make_unique<wire::Reader<msg::CameraFramePubSubType>>(
-          participant, TopicId::kCamera,
-          [&peer](const msg::CameraFrame& f, const wire::dds::SampleInfo&) {
-            auto copy = std::make_unique<msg::CameraFrame>(f);
-            std::lock_guard lock(peer.mutex_);
-            peer.check_seq(kCamera, f.header().seq());
-            ++peer.stats_.frames;
-            keep_bounded(peer.frames_, std::move(copy));
-            peer.cv_.notify_all();
-          });
-    }
-  }
-
-  wire::Participant participant;
-  wire::Writer<msg::DriveCommandPubSubType> drive;
-  wire::Reader<msg::SimTickPubSubType> clock;
-  wire::Reader<msg::LaserScanPubSubType> scan;
-  wire::Reader<msg::Pose2DPubSubType> pose;
-  wire::Reader<msg::ContactPubSubType> contact;
-  std::unique_ptr<wire::Reader<msg::CameraFramePubSubType>> camera;
-};
-
 LockstepPeer::LockstepPeer(const Options& options) : session_(options.session) {
   if (session_ == 0) {
     std::random_device rd;
     while (session_ == 0) session_ = rd();
   }
-  dds_ = std::make_unique<Dds>(*this, options);
+  dds_ = std::make_unique<wire::ControllerEndpoints>(
+      wire::ControllerEndpoints::Options{
+          .participant = {.domain = options.domain, .name = "bcnav-lockstep-peer"},
+          .camera = options.want_camera,
+          .telemetry = false},
+      wire::ControllerEndpoints::Handlers{
+          .on_scan = [this](const msg::LaserScan& s) { on_scan(s); },
+          .on_camera = [this](const msg::CameraFrame& f) { on_camera(f); },
+          .on_pose = [this](const msg::Pose2D& p) { on_pose(p); },
+          .on_contact = [this](const msg::Contact& c) { on_contact(c); },
+          .on_tick = [this](const msg::SimTick& t) { on_tick(t); }});
 }
 
 LockstepPeer::~LockstepPeer() {
@@ -113,6 +62,39 @@ void LockstepPeer::check_seq(int stream, std::uint64_t seq) {
   last_seq_[i] = seq;
 }
 
+void LockstepPeer::on_scan(const msg::LaserScan& s) {
+  std::lock_guard lock(mutex_);
+  check_seq(kScan, s.header().seq());
+  ++stats_.scans;
+  keep_bounded(scans_, msg::LaserScan(s));
+  cv_.notify_all();
+}
+
+void LockstepPeer::on_pose(const msg::Pose2D& p) {
+  std::lock_guard lock(mutex_);
+  check_seq(kPose, p.header().seq());
+  ++stats_.poses;
+  keep_bounded(poses_, msg::Pose2D(p));
+  cv_.notify_all();
+}
+
+void LockstepPeer::on_contact(const msg::Contact& c) {
+  std::lock_guard lock(mutex_);
+  check_seq(kContact, c.header().seq());
+  ++stats_.contacts;
+  contacts_.push_back(c);
+  cv_.notify_all();
+}
+
+void LockstepPeer::on_camera(const msg::CameraFrame& f) {
+  auto copy = std::make_unique<msg::CameraFrame>(f);
+  std::lock_guard lock(mutex_);
+  check_seq(kCamera, f.header().seq());
+  ++stats_.frames;
+  keep_bounded(frames_, std::move(copy));
+  cv_.notify_all();
+}
+
 void LockstepPeer::on_tick(const msg::SimTick& t) {
   std::lock_guard lock(mutex_);
   check_seq(kClock, t.header().seq());
@@ -120,18 +102,10 @@ void LockstepPeer::on_tick(const msg::SimTick& t) {
   if (t.header().stamp_ns() != static_cast<std::int64_t>(t.tick()) * t.period_ns()) {
     ++stats_.stamp_errors;
   }
+  if (answer_repeat_.on_sim_tick(t.session(), t.tick())) cv_.notify_all();  // next() writes it
   if (newest_tick_) {
     if (t.tick() == *newest_tick_) {
-      ++stats_.repeated_ticks;
-      // Republished while waiting for us; we already have it queued or answered. Answered: the
-      // first repeat since our write can be the SimTick of the very resend whose samples
-      // completed the tick for us (written before our answer arrived); a second one means the
-      // simulation does not have it (or our answer took longer than a resend period to arrive:
-      // the simulation then counts the repeat as a duplicate or stale, which is harmless).
-      if (last_command_ && last_command_->answers_tick == t.tick() && ++repeats_since_write_ >= 2) {
-        repeat_due_ = true;
-        cv_.notify_all();
-      }
+      ++stats_.repeated_ticks;  // republished while waiting for us: queued or answered already
       return;
     }
     if (t.tick() < *newest_tick_) {
@@ -141,7 +115,6 @@ void LockstepPeer::on_tick(const msg::SimTick& t) {
     if (t.tick() > *newest_tick_ + 1) stats_.skipped_ticks += t.tick() - *newest_tick_ - 1;
   }
   newest_tick_ = t.tick();
-  repeat_due_ = false;  // the simulation moved on: it has our answer
   ticks_.push_back(t);
   cv_.notify_all();
 }
@@ -150,9 +123,7 @@ bool LockstepPeer::next(TickSamples& out, std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
-    if (repeat_due_) {
-      repeat_due_ = false;
-      repeats_since_write_ = 0;
+    if (answer_repeat_.take_due()) {
       ++stats_.answers_repeated;
       const Command c = *last_command_;
       lock.unlock();
@@ -246,8 +217,7 @@ void LockstepPeer::send_command(const Command& c) {
   {
     std::lock_guard lock(mutex_);
     last_command_ = c;
-    repeats_since_write_ = 0;
-    repeat_due_ = false;
+    answer_repeat_.on_answer_written(c.answers_tick);
   }
   write(c);
 }

@@ -2,10 +2,11 @@
 // stamps, sequence numbers) and answers with a drive command. Used by bcnav-drive-script, the
 // integration tests and the lockstep benchmark; the real controller has its own HAL.
 //
-// Like the controller's DDS board, the peer writes its last command again when the simulation
-// keeps republishing the tick that command answers: matching is two-sided, and a command
-// written before the simulation's drive reader and our writer had matched each other is lost
-// for good (volatile), which would leave both sides waiting for ever (docs/topics.md).
+// Like the controller's DDS board, and by the same rule (hal/dds/answer_repeat.hpp), the peer
+// writes its last command again when the simulation keeps republishing the tick that command
+// answers: matching is two-sided, and a command written before the simulation's drive reader
+// and our writer had matched each other is lost for good (volatile), which would leave both
+// sides waiting for ever (docs/topics.md).
 #pragma once
 
 #include <chrono>
@@ -22,6 +23,11 @@
 #include "bcnav_msgs/LaserScan.h"
 #include "bcnav_msgs/Pose2D.h"
 #include "bcnav_msgs/SimTick.h"
+#include "hal/dds/answer_repeat.hpp"
+
+namespace bcnav::wire {
+struct ControllerEndpoints;  // the controller's DDS endpoints (idl/wire/endpoints.hpp)
+}
 
 namespace bcnav::tools {
 
@@ -60,9 +66,9 @@ class LockstepPeer {
 
   // Waits up to `timeout` for the next tick after the last one delivered, and for every sample
   // the tick says was published with its stamp. Returns false on time-out. While it waits it
-  // writes the last command again if the simulation republished the tick it answers twice
-  // since that command was written (PeerStats::answers_repeated): the peer is driven from one
-  // thread, and this is where that thread waits for the simulation.
+  // writes the last command again when the answer-repeat rule says so (the simulation
+  // republished the tick it answers twice since it was written; PeerStats::answers_repeated):
+  // the peer is driven from one thread, and this is where that thread waits for the simulation.
   bool next(TickSamples& out, std::chrono::milliseconds timeout);
 
   // Answers `tick` with a velocity command.
@@ -81,7 +87,6 @@ class LockstepPeer {
   bool connected() const;
 
  private:
-  struct Dds;
   struct Command {
     std::int64_t stamp_ns = 0;
     std::uint64_t answers_tick = 0;
@@ -90,7 +95,12 @@ class LockstepPeer {
     std::uint32_t session = 0;
     std::uint8_t flags = 0;
   };
+  // The endpoints' handlers, on the middleware's listener threads.
   void on_tick(const msg::SimTick& t);
+  void on_scan(const msg::LaserScan& s);
+  void on_pose(const msg::Pose2D& p);
+  void on_contact(const msg::Contact& c);
+  void on_camera(const msg::CameraFrame& f);
   void check_seq(int stream, std::uint64_t seq);  // with mutex_ held
   // On the caller's thread, without mutex_: `c` becomes the last command, then is written.
   void send_command(const Command& c);
@@ -110,11 +120,10 @@ class LockstepPeer {
   std::uint64_t last_seq_[5] = {};
   bool seen_[5] = {};
   std::optional<Command> last_command_;
-  int repeats_since_write_ = 0;     // SimTicks repeating last_command_'s tick since it was written
-  bool repeat_due_ = false;         // next() writes last_command_ again
-  bool lose_next_command_ = false;  // caller's thread only
+  hal::dds::AnswerRepeat answer_repeat_;  // when next() writes last_command_ again
+  bool lose_next_command_ = false;        // caller's thread only
   PeerStats stats_;
-  std::unique_ptr<Dds> dds_;  // last: its listeners use the members above
+  std::unique_ptr<wire::ControllerEndpoints> dds_;  // last: its listeners use the members above
 };
 
 }  // namespace bcnav::tools

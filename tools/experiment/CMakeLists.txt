@@ -5,7 +5,6 @@
 # bcnav_experiment_plan: the protocol as a pure list of runs (unit-tested). The children and
 # the --domain auto claim are tools/common's (bcnav_process), shared with the tests.
 add_library(bcnav_experiment_plan STATIC protocol.cpp)
-target_include_directories(bcnav_experiment_plan PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(bcnav_experiment_plan PUBLIC bcnav_analysis)
 bcnav_project_target(bcnav_experiment_plan)
 

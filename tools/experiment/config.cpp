@@ -1,4 +1,4 @@
-#include "experiment/config.hpp"
+#include "tools/experiment/config.hpp"
 
 #include <fstream>
 #include <nlohmann/json.hpp>

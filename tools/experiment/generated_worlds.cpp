@@ -1,18 +1,18 @@
 // Generated training worlds for the experiment (generated_worlds.hpp).
-#include "experiment/generated_worlds.hpp"
+#include "tools/experiment/generated_worlds.hpp"
 
 #include <stdexcept>
 
-#include "world/generated_world_files.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/world/generated_world_files.hpp"
+#include "sim_backend/world/world_loader.hpp"
 
 namespace bcnav::tools::experiment {
 
 std::vector<std::string> generate_train_worlds(Config& c) {
   GeneratedTrainWorlds& g = c.generated;
   if (g.mode != "replace" && g.mode != "add") {
-    throw std::invalid_argument("generated training worlds: mode must be 'replace' or 'add', got '" +
-                                g.mode + "'");
+    throw std::invalid_argument(
+        "generated training worlds: mode must be 'replace' or 'add', got '" + g.mode + "'");
   }
   if (g.count < 1) {
     throw std::invalid_argument("generated training worlds: count must be at least 1, got " +

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "experiment/protocol.hpp"
+#include "tools/experiment/protocol.hpp"
 
 namespace bcnav::tools::experiment {
 

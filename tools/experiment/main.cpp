@@ -18,21 +18,20 @@
 #include <thread>
 #include <vector>
 
-#include "analysis/manifest.hpp"
-#include "analysis/results.hpp"
 #include "bcnav_version.hpp"
-#include "common/child.hpp"
-#include "common/domain_claim.hpp"
-#include "experiment/config.hpp"
-#include "experiment/generated_worlds.hpp"
-#include "experiment/monitor.hpp"
-#include "experiment/progress.hpp"
-#include "experiment/protocol.hpp"
-#include "experiment/run_executor.hpp"
-#include "experiment/scheduler.hpp"
 #include "hal/common/stop_signal.hpp"
-#include "world/world_loader.hpp"
-
+#include "sim_backend/world/world_loader.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/analysis/results.hpp"
+#include "tools/common/child.hpp"
+#include "tools/common/domain_claim.hpp"
+#include "tools/experiment/config.hpp"
+#include "tools/experiment/generated_worlds.hpp"
+#include "tools/experiment/monitor.hpp"
+#include "tools/experiment/progress.hpp"
+#include "tools/experiment/protocol.hpp"
+#include "tools/experiment/run_executor.hpp"
+#include "tools/experiment/scheduler.hpp"
 
 namespace fs = std::filesystem;
 namespace ex = bcnav::tools::experiment;
@@ -98,8 +97,10 @@ void results_and_report(const an::Manifest& m, const std::string& out, const std
     }
     if (!child.exited()) {
       child.stop(std::chrono::seconds(2));
-      std::fprintf(stderr, "bcnav-experiment: bcnav-report stopped; run it again with: "
-                   "bcnav-report %s\n", out.c_str());
+      std::fprintf(stderr,
+                   "bcnav-experiment: bcnav-report stopped; run it again with: "
+                   "bcnav-report %s\n",
+                   out.c_str());
     } else if (child.status() != 0) {
       std::fprintf(stderr, "bcnav-experiment: bcnav-report failed (%s):\n%s",
                    child.describe_status().c_str(), child.log_tail().c_str());
@@ -114,9 +115,10 @@ void results_and_report(const an::Manifest& m, const std::string& out, const std
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bcnav-experiment: the paper's protocol - training cycles in the training worlds "
-               "(laser-driven, then CNN-driven), test episodes in unseen worlds, with laser and "
-               "blind baselines - over bcnav-sim, bcnav-controller and bcnav-record processes"};
+  CLI::App app{
+      "bcnav-experiment: the paper's protocol - training cycles in the training worlds "
+      "(laser-driven, then CNN-driven), test episodes in unseen worlds, with laser and "
+      "blind baselines - over bcnav-sim, bcnav-controller and bcnav-record processes"};
   std::string protocol = "default", domain = "auto", record = "all", out = "out/experiment";
   std::string bin_dir = self_dir();
   double segment_s = -1, test_episode_s = -1;
@@ -126,9 +128,11 @@ int main(int argc, char** argv) {
   ex::Config c;
   std::vector<std::string> train_worlds, test_worlds, extra_train, extra_test;
   bool no_baselines = false, dry_run = false;
-  app.add_option("--protocol", protocol, "paper (T=180 s, 4x180 s tests) | default (30 s, 2x30 s) "
-                                         "| smoke (4 s, 1x5 s)")
-      ->check(CLI::IsMember({"paper", "default", "smoke"}))->capture_default_str();
+  app.add_option("--protocol", protocol,
+                 "paper (T=180 s, 4x180 s tests) | default (30 s, 2x30 s) "
+                 "| smoke (4 s, 1x5 s)")
+      ->check(CLI::IsMember({"paper", "default", "smoke"}))
+      ->capture_default_str();
   app.add_option("--segment-s", segment_s, "override T: simulated seconds per world and cycle")
       ->check(CLI::PositiveNumber);
   app.add_option("--test-episode-s", test_episode_s, "override: simulated seconds per test episode")
@@ -136,11 +140,14 @@ int main(int argc, char** argv) {
   app.add_option("--episodes-per-world", episodes, "override: test episodes per test world")
       ->check(CLI::Range(1, 1000));
   app.add_option("--cells", c.cells, "variants, comma list: b8,b12,b24,g24 (each trained fresh)")
-      ->delimiter(',')->check(CLI::IsMember({"b8", "b12", "b24", "g24", "hd12"}))
+      ->delimiter(',')
+      ->check(CLI::IsMember({"b8", "b12", "b24", "g24", "hd12"}))
       ->capture_default_str();
-  app.add_option("--seeds", c.seeds, "experiment seeds, comma list")->delimiter(',')
+  app.add_option("--seeds", c.seeds, "experiment seeds, comma list")
+      ->delimiter(',')
       ->capture_default_str();
-  app.add_option("--infer", c.infer, "float | int8")->check(CLI::IsMember({"float", "int8"}))
+  app.add_option("--infer", c.infer, "float | int8")
+      ->check(CLI::IsMember({"float", "int8"}))
       ->capture_default_str();
   app.add_option("--sampling", c.sampling,
                  "a boundary cell's distance: ray (the ray in its direction, the paper) | "
@@ -148,7 +155,8 @@ int main(int argc, char** argv) {
                  "(replay: sector-min, paper: ray)")
       ->check(CLI::IsMember({"ray", "sector-min"}));
   app.add_option("--policy", c.policy, "the CNN driver: clearance | paper")
-      ->check(CLI::IsMember({"clearance", "paper"}))->capture_default_str();
+      ->check(CLI::IsMember({"clearance", "paper"}))
+      ->capture_default_str();
   app.add_option("--train-worlds", train_worlds,
                  "replace the training worlds: comma list of built-in names or .yaml files")
       ->delimiter(',');
@@ -166,22 +174,26 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--no-baselines", no_baselines, "skip the laser and blind baselines");
   app.add_option("--record", record, "all | none: an MCAP recording of each run")
-      ->check(CLI::IsMember({"all", "none"}))->capture_default_str();
+      ->check(CLI::IsMember({"all", "none"}))
+      ->capture_default_str();
   app.add_option("--bin-dir", bin_dir, "where bcnav-sim, bcnav-controller, bcnav-record are")
       ->capture_default_str();
   app.add_option("--hang-s", hang_s, "wall seconds without simulated progress that count as a hang")
-      ->check(CLI::Range(2, 3600))->capture_default_str();
+      ->check(CLI::Range(2, 3600))
+      ->capture_default_str();
   app.add_option("--jobs", jobs,
                  "runs side by side, each job on a DDS domain of its own (a lockstep run keeps "
                  "about one core busy)")
-      ->check(CLI::Range(1, 16))->capture_default_str();
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
   std::string learner_args;
   app.add_option("--learner", c.learner,
                  "how the CNN learns: replay (ours: the ConvNet, replay buffer, augmentation, "
                  "AdamW, weight averaging; sector-min labels; 5 generated worlds after the "
                  "paper's five) | paper (the paper's network and online SGD, ray labels, its "
                  "five worlds)")
-      ->check(CLI::IsMember({"paper", "replay"}))->capture_default_str();
+      ->check(CLI::IsMember({"paper", "replay"}))
+      ->capture_default_str();
   app.add_option("--learner-args", learner_args,
                  "more bcnav-controller arguments for the training runs, e.g. \"--updates 2\"");
   int generated_count = 0, add_generated_count = 0;
@@ -201,18 +213,21 @@ int main(int argc, char** argv) {
   // line says otherwise.
   const ex::LearnerPreset preset = ex::learner_preset(c.learner);
   if (app.count("--sampling") == 0) c.sampling = preset.sampling;
-  const bool preset_worlds = generated_count == 0 && app.count("--add-generated-train-worlds") == 0 &&
+  const bool preset_worlds = generated_count == 0 &&
+                             app.count("--add-generated-train-worlds") == 0 &&
                              preset.generated_train_worlds > 0;
   if (preset_worlds) add_generated_count = preset.generated_train_worlds;
-  if (generated_count > 0 && (add_generated_count > 0 || !train_worlds.empty() ||
-                              !extra_train.empty())) {
-    std::fprintf(stderr, "bcnav-experiment: --generated-train-worlds replaces the training worlds: "
+  if (generated_count > 0 &&
+      (add_generated_count > 0 || !train_worlds.empty() || !extra_train.empty())) {
+    std::fprintf(stderr,
+                 "bcnav-experiment: --generated-train-worlds replaces the training worlds: "
                  "it does not go with --add-generated-train-worlds, --train-worlds or "
                  "--add-train-worlds (--add-generated-train-worlds adds to those)\n");
     return 2;
   }
   if (app.count("--generated-seed") > 0 && generated_count == 0 && add_generated_count == 0) {
-    std::fprintf(stderr, "bcnav-experiment: --generated-seed needs --generated-train-worlds or "
+    std::fprintf(stderr,
+                 "bcnav-experiment: --generated-seed needs --generated-train-worlds or "
                  "--add-generated-train-worlds\n");
     return 2;
   }
@@ -268,7 +283,8 @@ int main(int argc, char** argv) {
     }
     c.domain = domains.front();
   } catch (const std::invalid_argument&) {
-    std::fprintf(stderr, "bcnav-experiment: --domain must be auto or domains in 0..232 (N or N,M,...), got "
+    std::fprintf(stderr,
+                 "bcnav-experiment: --domain must be auto or domains in 0..232 (N or N,M,...), got "
                  "'%s'\n",
                  domain.c_str());
     return 2;
@@ -363,16 +379,18 @@ int main(int argc, char** argv) {
 
   std::string domain_list;
   for (int d : domains) domain_list += (domain_list.empty() ? "" : ",") + std::to_string(d);
-  std::printf("bcnav-experiment: %zu runs, %.0f simulated s, %zu job(s) on domain %s, protocol %s, "
-              "out %s\n",
-              runs.size(), total_sim, domains.size(), domain_list.c_str(), c.protocol.c_str(),
-              out_dir.c_str());
+  std::printf(
+      "bcnav-experiment: %zu runs, %.0f simulated s, %zu job(s) on domain %s, protocol %s, "
+      "out %s\n",
+      runs.size(), total_sim, domains.size(), domain_list.c_str(), c.protocol.c_str(),
+      out_dir.c_str());
   std::fflush(stdout);
 
   bcnav::hal::install_stop_signals();
   int exit_code = 0;
   {
-    ex::Progress progress(total_sim, static_cast<int>(runs.size()), static_cast<int>(domains.size()));
+    ex::Progress progress(total_sim, static_cast<int>(runs.size()),
+                          static_cast<int>(domains.size()));
     ex::ExecutorOptions eo;
     eo.bin_dir = bin_dir;
     eo.out_dir = out_dir;

@@ -1,11 +1,11 @@
-#include "experiment/monitor.hpp"
+#include "tools/experiment/monitor.hpp"
 
 #include <mutex>
 
 #include "bcnav_msgs/ControllerStatusPubSubTypes.h"
 #include "bcnav_msgs/DriveCommandPubSubTypes.h"
 #include "bcnav_msgs/SimTickPubSubTypes.h"
-#include "wire/participant.hpp"
+#include "idl/wire/participant.hpp"
 
 namespace bcnav::tools::experiment {
 
@@ -22,7 +22,8 @@ struct Monitor::Impl {
     clock = std::make_unique<wire::Reader<msg::SimTickPubSubType>>(
         participant, wire::TopicId::kClock, [this](const msg::SimTick& t, const auto&) {
           std::lock_guard lock(mutex);
-          if (!s.any_tick || t.tick() != s.last_tick) s.last_progress = std::chrono::steady_clock::now();
+          if (!s.any_tick || t.tick() != s.last_tick)
+            s.last_progress = std::chrono::steady_clock::now();
           s.any_tick = true;
           s.last_tick = t.tick();
           s.sim_time_ns = t.header().stamp_ns();

@@ -13,11 +13,11 @@
 namespace bcnav::tools::experiment {
 
 struct MonitorSnapshot {
-  bool any_tick = false;               // since reset()
-  std::uint64_t last_tick = 0;         // newest SimTick
-  std::int64_t sim_time_ns = 0;        // its stamp
+  bool any_tick = false;         // since reset()
+  std::uint64_t last_tick = 0;   // newest SimTick
+  std::int64_t sim_time_ns = 0;  // its stamp
   bool any_answer = false;
-  std::uint64_t last_answered = 0;     // newest DriveCommand.answers_tick
+  std::uint64_t last_answered = 0;                      // newest DriveCommand.answers_tick
   std::chrono::steady_clock::time_point last_progress;  // wall time of the newest tick
   bool any_status = false;
   float train_loss = 0;

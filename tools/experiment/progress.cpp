@@ -1,4 +1,4 @@
-#include "experiment/progress.hpp"
+#include "tools/experiment/progress.hpp"
 
 #include <unistd.h>
 
@@ -18,7 +18,9 @@ Progress::Progress(double total_sim_s, int total_runs, int lanes, std::FILE* out
       t0_(Clock::now()),
       last_draw_(Clock::now()) {}
 
-double Progress::wall_s() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+double Progress::wall_s() const {
+  return std::chrono::duration<double>(Clock::now() - t0_).count();
+}
 
 double Progress::sim_done_s() const {
   std::lock_guard lock(mutex_);
@@ -100,8 +102,9 @@ void Progress::draw(bool force) {
     char loss[32] = "--";
     if (l.have_loss) std::snprintf(loss, sizeof loss, "%.4f", static_cast<double>(l.loss));
     char b[400];
-    std::snprintf(b, sizeof b, "%s%s | run %.0f/%.0f s | loss %s | int %u", jobs.empty() ? "" : " || ",
-                  l.label.c_str(), l.run_sim_s, l.run_duration_s, loss, l.interventions);
+    std::snprintf(b, sizeof b, "%s%s | run %.0f/%.0f s | loss %s | int %u",
+                  jobs.empty() ? "" : " || ", l.label.c_str(), l.run_sim_s, l.run_duration_s, loss,
+                  l.interventions);
     jobs += b;
   }
   const double wall = wall_s();
@@ -110,7 +113,8 @@ void Progress::draw(bool force) {
   if (ratio > 0 && sim > 1) {
     const double left = (total_sim_s_ - sim) / ratio;
     char b[32];
-    std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(left) / 60, static_cast<int>(left) % 60);
+    std::snprintf(b, sizeof b, "%dm%02ds", static_cast<int>(left) / 60,
+                  static_cast<int>(left) % 60);
     eta = b;
   }
   std::fprintf(out_, "%s%s | total %.0f/%.0f s sim | x%.2f | ETA %s%s", tty_ ? "\r\033[K" : "",

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "experiment/monitor.hpp"
-#include "experiment/protocol.hpp"
+#include "tools/experiment/monitor.hpp"
+#include "tools/experiment/protocol.hpp"
 
 namespace bcnav::tools::experiment {
 

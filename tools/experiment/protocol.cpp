@@ -1,7 +1,6 @@
-#include "experiment/protocol.hpp"
+#include "tools/experiment/protocol.hpp"
 
 #include <algorithm>
-
 #include <filesystem>
 #include <stdexcept>
 
@@ -23,8 +22,8 @@ std::string world_name(const std::string& name_or_path) {
 }
 
 std::string weights_after_cycle(const std::string& variant, std::uint64_t seed, int cycle) {
-  return variant + "/seed" + std::to_string(seed) + "/weights/after_cycle" +
-         std::to_string(cycle) + ".bcnw";
+  return variant + "/seed" + std::to_string(seed) + "/weights/after_cycle" + std::to_string(cycle) +
+         ".bcnw";
 }
 
 namespace {
@@ -56,8 +55,15 @@ LearnerPreset learner_preset(const std::string& name) {
   if (name == "replay") {
     LearnerPreset p;
     p.net_args = {"--net", "conv", "--net-input", "64", "--ema", "0.998"};
-    p.train_args = {"--replay", "2000", "--replay-rule", "reservoir", "--updates", "2",
-                    "--batch", "32", "--augment",
+    p.train_args = {"--replay",
+                    "2000",
+                    "--replay-rule",
+                    "reservoir",
+                    "--updates",
+                    "2",
+                    "--batch",
+                    "32",
+                    "--augment",
                     "flip=0.5,brightness=0.3,contrast=0.4,gamma=0.3,saturation=0.8,hue=0.5,"
                     "channel_shuffle=0.5,grayscale=0.1,noise=0.03"};
     p.camera_px = 64;
@@ -102,17 +108,21 @@ PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const 
   r.sim_seed = derived_seed(k.seed, seed_key, 2);
 
   const std::string d = std::to_string(k.c.domain), dur = num(duration);
-  r.controller_args = {"--hal", "dds", "--clock", "lockstep", "--domain", d, "--duration", dur,
-                       "--cells", k.cells, "--sampling", k.c.sampling, "--mode", e.mode,
-                       "--policy", k.policy, "--infer",
-                       k.c.infer, "--seed", std::to_string(r.controller_seed), "--log",
-                       e.event_log, "--stats", e.controller_stats, "--print-every", "0"};
+  r.controller_args = {
+      "--hal",         "dds",       "--clock",    "lockstep",
+      "--domain",      d,           "--duration", dur,
+      "--cells",       k.cells,     "--sampling", k.c.sampling,
+      "--mode",        e.mode,      "--policy",   k.policy,
+      "--infer",       k.c.infer,   "--seed",     std::to_string(r.controller_seed),
+      "--log",         e.event_log, "--stats",    e.controller_stats,
+      "--print-every", "0"};
   // The recorder is a second reader of every sensor topic: the simulation holds tick 0 until
   // both are matched, so the recording starts at tick 0.
-  r.sim_args = {"--world", world, "--spawn", std::to_string(spawn), "--clock", "lockstep",
-                "--domain", d, "--duration", dur, "--min-readers", k.c.record ? "2" : "1",
-                "--peer-wait", "60", "--seed", std::to_string(r.sim_seed), "--stats", e.sim_stats,
-                "--quiet"};
+  r.sim_args = {"--world",     world,       "--spawn",       std::to_string(spawn),
+                "--clock",     "lockstep",  "--domain",      d,
+                "--duration",  dur,         "--min-readers", k.c.record ? "2" : "1",
+                "--peer-wait", "60",        "--seed",        std::to_string(r.sim_seed),
+                "--stats",     e.sim_stats, "--quiet"};
   if (k.c.record) r.record_args = {"-o", e.recording, "--domain", d};
   const LearnerPreset p = learner_preset(k.c.learner);
   // --learner-args override the preset's options of the same name ("--name value" pairs): an
@@ -128,10 +138,11 @@ PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const 
   std::vector<std::string> net, train;
   for (std::size_t i = 0; i + 1 < p.net_args.size(); i += 2) {
     net.insert(net.end(), {p.net_args[i], overridden(p.net_args[i]) ? value_of(p.net_args[i])
-                                                                      : p.net_args[i + 1]});
+                                                                    : p.net_args[i + 1]});
   }
   for (std::size_t i = 0; i + 1 < p.train_args.size(); i += 2) {
-    if (!overridden(p.train_args[i])) train.insert(train.end(), {p.train_args[i], p.train_args[i + 1]});
+    if (!overridden(p.train_args[i]))
+      train.insert(train.end(), {p.train_args[i], p.train_args[i + 1]});
   }
   for (std::size_t i = 0; i < extra.size(); ++i) {
     const bool of_net = std::find(net.begin(), net.end(), extra[i]) != net.end();
@@ -145,14 +156,15 @@ PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const 
   if (phase == "train") {
     r.controller_args.insert(r.controller_args.end(), train.begin(), train.end());
     if (p.replay_file) {
-      r.controller_args.insert(r.controller_args.end(),
-                               {"--replay-file", k.variant + "/seed" + std::to_string(k.seed) +
-                                                     "/replay.bin"});
+      r.controller_args.insert(
+          r.controller_args.end(),
+          {"--replay-file", k.variant + "/seed" + std::to_string(k.seed) + "/replay.bin"});
     }
   }
   if (p.camera_px > 0) {
     // The simulation's camera renders what the network takes.
-    const std::string px = overridden("--net-input") ? value_of("--net-input") : std::to_string(p.camera_px);
+    const std::string px =
+        overridden("--net-input") ? value_of("--net-input") : std::to_string(p.camera_px);
     r.sim_args.insert(r.sim_args.end(), {"--camera-width", px, "--camera-height", px});
   }
   return r;
@@ -163,8 +175,7 @@ PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const 
 std::vector<PlannedRun> plan_runs(const Config& c,
                                   const std::function<int(const std::string&)>& spawn_count) {
   if (c.cycles < 1) throw std::invalid_argument("cycles must be at least 1");
-  if (c.train_worlds.empty() && !c.cells.empty())
-    throw std::invalid_argument("no training worlds");
+  if (c.train_worlds.empty() && !c.cells.empty()) throw std::invalid_argument("no training worlds");
   std::vector<PlannedRun> runs;
   auto spawn_for = [&](const std::string& world, int i) {
     const int n = spawn_count(world);
@@ -173,9 +184,9 @@ std::vector<PlannedRun> plan_runs(const Config& c,
   auto add_tests = [&](const Common& k, int& index, const std::string& weights, int after) {
     for (std::size_t w = 0; w < c.test_worlds.size(); ++w) {
       for (int ep = 0; ep < c.times.episodes_per_world; ++ep) {
-        PlannedRun r = make_run(k, "test", 0, c.test_worlds[w], spawn_for(c.test_worlds[w], ep),
-                                ep, c.times.test_episode_s, index++,
-                                10000 + static_cast<int>(w) * 100 + ep);
+        PlannedRun r =
+            make_run(k, "test", 0, c.test_worlds[w], spawn_for(c.test_worlds[w], ep), ep,
+                     c.times.test_episode_s, index++, 10000 + static_cast<int>(w) * 100 + ep);
         r.depends_on = after;
         if (!weights.empty()) {
           r.entry.weights_in = weights;
@@ -190,7 +201,7 @@ std::vector<PlannedRun> plan_runs(const Config& c,
     for (const auto seed : c.seeds) {
       const Common k{c, cells, cells, c.policy, seed};
       int index = 0;
-      std::string previous;  // the weights the next training run loads
+      std::string previous;   // the weights the next training run loads
       int previous_run = -1;  // and the run that saves them
       for (int cycle = 1; cycle <= c.cycles; ++cycle) {
         for (std::size_t w = 0; w < c.train_worlds.size(); ++w) {

@@ -9,15 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "analysis/manifest.hpp"
+#include "tools/analysis/manifest.hpp"
 
 namespace bcnav::tools::experiment {
 
 // The numbers that name a protocol in the paper's terms.
 struct ProtocolTimes {
-  double segment_s = 30;        // T: simulated seconds per training world and cycle
-  double test_episode_s = 30;   // simulated seconds per test episode
-  int episodes_per_world = 2;   // test episodes in each test world
+  double segment_s = 30;       // T: simulated seconds per training world and cycle
+  double test_episode_s = 30;  // simulated seconds per test episode
+  int episodes_per_world = 2;  // test episodes in each test world
 };
 
 // paper: T = 180 s, 4 episodes of 180 s; default: 30 s, 2 of 30 s; smoke: 4 s, 1 of 5 s.
@@ -51,7 +51,7 @@ struct Config {
   int cycles = 3;  // 1..cycles-1 laser-driven, the last CNN-driven
   std::vector<std::string> train_worlds = default_train_worlds();
   std::vector<std::string> test_worlds = default_test_worlds();
-  GeneratedTrainWorlds generated;  // already in train_worlds once generated
+  GeneratedTrainWorlds generated;        // already in train_worlds once generated
   std::vector<std::string> cells{"b8"};  // one variant each
   std::vector<std::uint64_t> seeds{1};
   std::string infer = "float";
@@ -60,7 +60,7 @@ struct Config {
   bool baselines = true;             // "laser" and "blind" variants, test episodes only
   bool record = true;                // bcnav-record per run
   int domain = 0;
-  std::string learner = "replay";    // how the CNN learns: learner_preset()
+  std::string learner = "replay";         // how the CNN learns: learner_preset()
   std::vector<std::string> learner_args;  // more controller arguments for the training runs
 };
 
@@ -90,7 +90,7 @@ struct PlannedRun {
   analysis::RunEntry entry;  // status "pending"; paths relative to the experiment folder
   std::vector<std::string> controller_args;  // without the program
   std::vector<std::string> sim_args;
-  std::vector<std::string> record_args;      // empty with record = false
+  std::vector<std::string> record_args;  // empty with record = false
   // After this run, its weights_out is copied here (relative): the end of a training cycle.
   std::string copy_weights_to;
   int run_index = 0;  // among its variant and seed, from 0

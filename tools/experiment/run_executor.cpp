@@ -1,4 +1,4 @@
-#include "experiment/run_executor.hpp"
+#include "tools/experiment/run_executor.hpp"
 
 #include <csignal>
 #include <filesystem>
@@ -8,8 +8,8 @@
 #include <thread>
 #include <vector>
 
-#include "common/child.hpp"
 #include "hal/common/stop_signal.hpp"
+#include "tools/common/child.hpp"
 
 namespace bcnav::tools::experiment {
 
@@ -154,8 +154,8 @@ RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monit
         if (!first_exit) first_exit = now;
         if (now - *first_exit > o.hang_after) {
           Child& other = sim_done ? ctl : sim;
-          w.fail(other, "did not exit within " + std::to_string(o.hang_after.count()) +
-                            " s of its peer");
+          w.fail(other,
+                 "did not exit within " + std::to_string(o.hang_after.count()) + " s of its peer");
           return finish();
         }
         continue;

@@ -8,9 +8,9 @@
 #include <functional>
 #include <string>
 
-#include "experiment/monitor.hpp"
 #include "hal/common/stop_signal.hpp"
-#include "experiment/protocol.hpp"
+#include "tools/experiment/monitor.hpp"
+#include "tools/experiment/protocol.hpp"
 
 namespace bcnav::tools::experiment {
 

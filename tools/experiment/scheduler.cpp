@@ -1,4 +1,4 @@
-#include "experiment/scheduler.hpp"
+#include "tools/experiment/scheduler.hpp"
 
 #include <atomic>
 #include <condition_variable>
@@ -6,8 +6,8 @@
 #include <mutex>
 #include <thread>
 
-#include "experiment/monitor.hpp"
 #include "hal/common/stop_signal.hpp"
+#include "tools/experiment/monitor.hpp"
 
 namespace bcnav::tools::experiment {
 
@@ -40,9 +40,7 @@ class Plan {
         std::unique_lock lock(mutex_);
         // Wait for a ready run; give up when nothing is ready and nothing running could make
         // one ready (all done, or the chain ahead of the rest ended), or on a stop.
-        changed_.wait(lock, [&] {
-          return stopped() || (i = next_ready()) >= 0 || running_ == 0;
-        });
+        changed_.wait(lock, [&] { return stopped() || (i = next_ready()) >= 0 || running_ == 0; });
         if (stopped() || i < 0) return;
         state_[static_cast<std::size_t>(i)] = State::kRunning;
         ++running_;
@@ -96,9 +94,9 @@ class Plan {
     std::lock_guard lock(mutex_);
     analysis::RunEntry& e = m_.runs[static_cast<std::size_t>(i)];
     e.wall_s = r.wall_s;
-    e.status = r.outcome == RunOutcome::kDone          ? "done"
-               : r.outcome == RunOutcome::kFailed      ? "failed"
-                                                       : "interrupted";
+    e.status = r.outcome == RunOutcome::kDone     ? "done"
+               : r.outcome == RunOutcome::kFailed ? "failed"
+                                                  : "interrupted";
     e.error = r.error;
     if (r.outcome == RunOutcome::kDone) {
       if (const std::string err = copy_weights(run, e); !err.empty()) {
@@ -133,10 +131,10 @@ class Plan {
 
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::vector<State> state_;  // under mutex_
+  std::vector<State> state_;            // under mutex_
   const std::vector<double> critical_;  // critical_path_s of each run
-  int running_ = 0;           // under mutex_
-  int exit_code_ = 0;         // under mutex_ (read after the jobs joined)
+  int running_ = 0;                     // under mutex_
+  int exit_code_ = 0;                   // under mutex_ (read after the jobs joined)
   std::atomic<bool> abort_{false};
 };
 

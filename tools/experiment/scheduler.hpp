@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "analysis/manifest.hpp"
-#include "experiment/progress.hpp"
-#include "experiment/protocol.hpp"
-#include "experiment/run_executor.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/experiment/progress.hpp"
+#include "tools/experiment/protocol.hpp"
+#include "tools/experiment/run_executor.hpp"
 
 namespace bcnav::tools::experiment {
 

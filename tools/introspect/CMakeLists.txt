@@ -12,6 +12,5 @@ add_library(bcnav_introspect STATIC
   decoder.cpp        # CDR bytes to DynamicData
   printer.cpp        # DynamicData as text, one field, CSV
 )
-target_include_directories(bcnav_introspect PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bcnav_introspect PUBLIC bcnav_wire fastrtps fastcdr)
 bcnav_project_target(bcnav_introspect)

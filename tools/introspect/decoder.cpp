@@ -1,11 +1,11 @@
 // Decoder (see decoder.hpp).
-#include "bcnav_introspect/decoder.hpp"
+#include "tools/introspect/decoder.hpp"
 
 #include <fastrtps/types/DynamicData.h>
 #include <fastrtps/types/DynamicDataFactory.h>
 #include <fastrtps/types/DynamicType.h>
 
-namespace bcnav::introspect {
+namespace bcnav::tools::introspect {
 
 namespace xt = eprosima::fastrtps::types;
 
@@ -14,7 +14,8 @@ Decoder::Decoder(xt::DynamicType_ptr type) : type_(std::move(type)), pubsub_(typ
 }
 
 xt::DynamicData_ptr Decoder::decode(std::span<const std::uint8_t> cdr) {
-  const std::string where = "decode " + type_->get_name() + " from " + std::to_string(cdr.size()) + " bytes";
+  const std::string where =
+      "decode " + type_->get_name() + " from " + std::to_string(cdr.size()) + " bytes";
   if (cdr.size() < 4) throw DecodeError(where + ": shorter than the encapsulation header");
   if (cdr[0] != 0 || cdr[1] > 3) {
     throw DecodeError(where + ": unsupported encapsulation 0x" + std::to_string(cdr[0]) + "," +
@@ -38,4 +39,4 @@ xt::DynamicData_ptr Decoder::decode(std::span<const std::uint8_t> cdr) {
   return data;
 }
 
-}  // namespace bcnav::introspect
+}  // namespace bcnav::tools::introspect

@@ -1,15 +1,16 @@
 // DomainGraph: the discovered endpoints of a domain, keyed by GUID, grouped into topics on
 // demand (see graph.hpp).
-#include "bcnav_introspect/graph.hpp"
+#include "tools/introspect/graph.hpp"
 
-#include <algorithm>
-#include <cstdio>
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <sstream>
 
-namespace bcnav::introspect {
+namespace bcnav::tools::introspect {
 
 std::string to_string(const rtps::GUID_t& guid) {
   std::ostringstream os;
@@ -23,10 +24,14 @@ std::string to_string(dds::ReliabilityQosPolicyKind k) {
 
 std::string to_string(dds::DurabilityQosPolicyKind k) {
   switch (k) {
-    case dds::VOLATILE_DURABILITY_QOS: return "VOLATILE";
-    case dds::TRANSIENT_LOCAL_DURABILITY_QOS: return "TRANSIENT_LOCAL";
-    case dds::TRANSIENT_DURABILITY_QOS: return "TRANSIENT";
-    case dds::PERSISTENT_DURABILITY_QOS: return "PERSISTENT";
+    case dds::VOLATILE_DURABILITY_QOS:
+      return "VOLATILE";
+    case dds::TRANSIENT_LOCAL_DURABILITY_QOS:
+      return "TRANSIENT_LOCAL";
+    case dds::TRANSIENT_DURABILITY_QOS:
+      return "TRANSIENT";
+    case dds::PERSISTENT_DURABILITY_QOS:
+      return "PERSISTENT";
   }
   return "?";
 }
@@ -41,18 +46,24 @@ std::string to_string(dds::OwnershipQosPolicyKind k) {
 
 std::string to_string(dds::LivelinessQosPolicyKind k) {
   switch (k) {
-    case dds::AUTOMATIC_LIVELINESS_QOS: return "AUTOMATIC";
-    case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS: return "MANUAL_BY_PARTICIPANT";
-    case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS: return "MANUAL_BY_TOPIC";
+    case dds::AUTOMATIC_LIVELINESS_QOS:
+      return "AUTOMATIC";
+    case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS:
+      return "MANUAL_BY_PARTICIPANT";
+    case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS:
+      return "MANUAL_BY_TOPIC";
   }
   return "?";
 }
 
 std::string to_string(dds::DataSharingKind k) {
   switch (k) {
-    case dds::DataSharingKind::AUTO: return "AUTO";
-    case dds::DataSharingKind::ON: return "ON";
-    case dds::DataSharingKind::OFF: return "OFF";
+    case dds::DataSharingKind::AUTO:
+      return "AUTO";
+    case dds::DataSharingKind::ON:
+      return "ON";
+    case dds::DataSharingKind::OFF:
+      return "OFF";
   }
   return "?";
 }
@@ -72,7 +83,8 @@ std::string describe(const EndpointQos& q) {
     if (q.history == dds::KEEP_LAST_HISTORY_QOS) os << '(' << q.depth << ')';
   }
   os << ' ' << to_string(q.ownership);
-  if (q.ownership == dds::EXCLUSIVE_OWNERSHIP_QOS) os << "(strength " << q.ownership_strength << ')';
+  if (q.ownership == dds::EXCLUSIVE_OWNERSHIP_QOS)
+    os << "(strength " << q.ownership_strength << ')';
   os << " deadline=" << to_string(q.deadline) << " liveliness=" << to_string(q.liveliness) << '/'
      << to_string(q.liveliness_lease) << " data_sharing=" << to_string(q.data_sharing);
   if (!q.partitions.empty()) {
@@ -82,9 +94,10 @@ std::string describe(const EndpointQos& q) {
   if (!q.representations.empty()) {
     os << " representation=";
     for (std::size_t i = 0; i < q.representations.size(); ++i) {
-      os << (i ? "," : "") << (q.representations[i] == dds::XCDR2_DATA_REPRESENTATION ? "XCDR2"
-                               : q.representations[i] == dds::XML_DATA_REPRESENTATION ? "XML"
-                                                                                       : "XCDR1");
+      os << (i ? "," : "")
+         << (q.representations[i] == dds::XCDR2_DATA_REPRESENTATION ? "XCDR2"
+             : q.representations[i] == dds::XML_DATA_REPRESENTATION ? "XML"
+                                                                    : "XCDR1");
     }
   }
   return os.str();
@@ -259,4 +272,4 @@ void DomainGraph::wait_until_settled(std::chrono::milliseconds quiet,
   }
 }
 
-}  // namespace bcnav::introspect
+}  // namespace bcnav::tools::introspect

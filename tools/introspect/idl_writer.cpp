@@ -1,12 +1,13 @@
 // to_idl (see idl_writer.hpp).
-#include "bcnav_introspect/idl_writer.hpp"
+#include "tools/introspect/idl_writer.hpp"
 
-#include <algorithm>
 #include <fastrtps/types/DynamicType.h>
 #include <fastrtps/types/DynamicTypeMember.h>
 #include <fastrtps/types/MemberDescriptor.h>
 #include <fastrtps/types/TypeDescriptor.h>
 #include <fastrtps/types/TypeObjectFactory.h>
+
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <set>
@@ -14,7 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace bcnav::introspect {
+namespace bcnav::tools::introspect {
 
 namespace xt = eprosima::fastrtps::types;
 
@@ -38,7 +39,8 @@ std::vector<const xt::MemberDescriptor*> members_of(const xt::DynamicType_ptr& t
   type->get_all_members(members);
   std::vector<const xt::MemberDescriptor*> out;
   for (auto& [id, m] : members) out.push_back(m->get_descriptor());
-  std::sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->get_index() < b->get_index(); });
+  std::sort(out.begin(), out.end(),
+            [](auto* a, auto* b) { return a->get_index() < b->get_index(); });
   return out;
 }
 
@@ -54,7 +56,8 @@ std::string extensibility(const xt::DynamicType_ptr& type) {
   if (d->annotation_is_mutable()) return "@mutable";
   if (d->annotation_is_final()) return "@final";
   if (d->annotation_is_appendable()) return "@appendable";
-  const xt::TypeObject* obj = xt::TypeObjectFactory::get_instance()->get_type_object(type->get_name(), true);
+  const xt::TypeObject* obj =
+      xt::TypeObjectFactory::get_instance()->get_type_object(type->get_name(), true);
   if (obj != nullptr && obj->_d() == xt::EK_COMPLETE && obj->complete()._d() == xt::TK_STRUCTURE) {
     const auto& flags = obj->complete().struct_type().struct_flags();
     if (flags.IS_MUTABLE()) return "@mutable";
@@ -95,7 +98,8 @@ class IdlWriter {
     return it == names_.end() ? type->get_name() : it->second;
   }
 
-  void visit(const xt::DynamicType_ptr& type, const std::string& user = "", const std::string& member = "") {
+  void visit(const xt::DynamicType_ptr& type, const std::string& user = "",
+             const std::string& member = "") {
     if (!type) return;
     const xt::TypeKind k = type->get_kind();
     if (k == xt::TK_SEQUENCE || k == xt::TK_ARRAY) {
@@ -111,7 +115,8 @@ class IdlWriter {
     const std::string raw = type->get_name();
     if (!names_.count(raw) && !user.empty()) {
       if (synthetic_name(raw)) {
-        const std::string local = user.substr(user.rfind(':') == std::string::npos ? 0 : user.rfind(':') + 1);
+        const std::string local =
+            user.substr(user.rfind(':') == std::string::npos ? 0 : user.rfind(':') + 1);
         names_[raw] = scope_of(user) + local + "_" + member;
       } else if (raw.find("::") == std::string::npos) {
         names_[raw] = scope_of(user) + raw;
@@ -145,8 +150,8 @@ class IdlWriter {
       if (auto base = type->get_descriptor()->get_base_type()) out_ << " : " << name_of(base);
       out_ << " {\n";
       for (auto* m : members_of(type)) {
-        out_ << indent << "  " << (m->annotation_is_key() ? "@key " : "") << decl(m->get_type(), m->get_name())
-             << ";\n";
+        out_ << indent << "  " << (m->annotation_is_key() ? "@key " : "")
+             << decl(m->get_type(), m->get_name()) << ";\n";
       }
       out_ << indent << "};\n";
     } else if (k == xt::TK_ENUM) {
@@ -219,23 +224,35 @@ std::string idl_type_name(const xt::DynamicType_ptr& type,
   const xt::TypeKind k = type->get_kind();
   // Fast DDS marks an unbounded string or sequence with a bound of 0 (or all ones).
   auto bound = [&](std::uint32_t b) {
-    return (b == xt::BOUND_UNLIMITED || b == 0xFFFFFFFFu)
-               ? std::string() : std::to_string(b);
+    return (b == xt::BOUND_UNLIMITED || b == 0xFFFFFFFFu) ? std::string() : std::to_string(b);
   };
   switch (k) {
-    case xt::TK_BOOLEAN: return "boolean";
-    case xt::TK_BYTE: return "octet";
-    case xt::TK_INT16: return "int16";
-    case xt::TK_INT32: return "int32";
-    case xt::TK_INT64: return "int64";
-    case xt::TK_UINT16: return "uint16";
-    case xt::TK_UINT32: return "uint32";
-    case xt::TK_UINT64: return "uint64";
-    case xt::TK_FLOAT32: return "float";
-    case xt::TK_FLOAT64: return "double";
-    case xt::TK_FLOAT128: return "long double";
-    case xt::TK_CHAR8: return "char";
-    case xt::TK_CHAR16: return "wchar";
+    case xt::TK_BOOLEAN:
+      return "boolean";
+    case xt::TK_BYTE:
+      return "octet";
+    case xt::TK_INT16:
+      return "int16";
+    case xt::TK_INT32:
+      return "int32";
+    case xt::TK_INT64:
+      return "int64";
+    case xt::TK_UINT16:
+      return "uint16";
+    case xt::TK_UINT32:
+      return "uint32";
+    case xt::TK_UINT64:
+      return "uint64";
+    case xt::TK_FLOAT32:
+      return "float";
+    case xt::TK_FLOAT64:
+      return "double";
+    case xt::TK_FLOAT128:
+      return "long double";
+    case xt::TK_CHAR8:
+      return "char";
+    case xt::TK_CHAR16:
+      return "wchar";
     case xt::TK_STRING8:
     case xt::TK_STRING16: {
       const std::string b = bound(type->get_bounds(0));
@@ -274,4 +291,4 @@ std::string to_idl(const xt::DynamicType_ptr& type) {
   return IdlWriter().run(type);
 }
 
-}  // namespace bcnav::introspect
+}  // namespace bcnav::tools::introspect

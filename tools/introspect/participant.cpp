@@ -1,16 +1,17 @@
 // IntrospectionParticipant (see participant.hpp).
-#include "bcnav_introspect/participant.hpp"
+#include "tools/introspect/participant.hpp"
+
+#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+#include <fastrtps/types/DynamicType.h>
 
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
-#include <fastdds/rtps/builtin/data/WriterProxyData.h>
-#include <fastrtps/types/DynamicType.h>
 #include <iostream>
 #include <stdexcept>
 
-namespace bcnav::introspect {
+namespace bcnav::tools::introspect {
 
 namespace {
 // BCNAV_INTROSPECT_TRACE=1 prints every type callback: how the TypeLookup paths of Fast DDS 2.9
@@ -67,7 +68,8 @@ void IntrospectionParticipant::on_publisher_discovery(dds::DomainParticipant*,
   const auto& d = info.info;
   if (trace()) {
     std::cerr << "[introspect] writer " << d.topicName() << " type " << d.typeName()
-              << " type_information=" << (d.has_type_information() && d.type_information().assigned())
+              << " type_information="
+              << (d.has_type_information() && d.type_information().assigned())
               << " type_object=" << (d.has_type() && d.type().m_type_object._d() != 0) << '\n';
   }
   if (d.has_type_information() && d.type_information().assigned()) {
@@ -84,7 +86,8 @@ void IntrospectionParticipant::on_subscriber_discovery(dds::DomainParticipant*,
   }
 }
 
-void IntrospectionParticipant::on_type_discovery(dds::DomainParticipant*, const rtps::SampleIdentity&,
+void IntrospectionParticipant::on_type_discovery(dds::DomainParticipant*,
+                                                 const rtps::SampleIdentity&,
                                                  const eprosima::fastrtps::string_255& topic,
                                                  const xtypes::TypeIdentifier*,
                                                  const xtypes::TypeObject* object,
@@ -94,22 +97,26 @@ void IntrospectionParticipant::on_type_discovery(dds::DomainParticipant*, const 
               << (dyn_type ? dyn_type->get_name() : std::string("null")) << '\n';
   }
   std::uint32_t members = 0;
-  if (object != nullptr && object->_d() == xtypes::EK_COMPLETE && object->complete()._d() == xtypes::TK_STRUCTURE) {
+  if (object != nullptr && object->_d() == xtypes::EK_COMPLETE &&
+      object->complete()._d() == xtypes::TK_STRUCTURE) {
     members = static_cast<std::uint32_t>(object->complete().struct_type().member_seq().size());
-  } else if (object != nullptr && object->_d() == xtypes::EK_MINIMAL && object->minimal()._d() == xtypes::TK_STRUCTURE) {
+  } else if (object != nullptr && object->_d() == xtypes::EK_MINIMAL &&
+             object->minimal()._d() == xtypes::TK_STRUCTURE) {
     members = static_cast<std::uint32_t>(object->minimal().struct_type().member_seq().size());
   } else if (dyn_type) {
     members = dyn_type->get_members_count();  // not a struct: nothing to lose
   }
   if (trace() && dyn_type) {
-    std::cerr << "[introspect]   members " << dyn_type->get_members_count() << " of " << members << '\n';
+    std::cerr << "[introspect]   members " << dyn_type->get_members_count() << " of " << members
+              << '\n';
   }
   if (dyn_type) types_.on_type_discovery(dyn_type->get_name(), dyn_type, members);
 }
 
 void IntrospectionParticipant::on_type_information_received(
     dds::DomainParticipant*, const eprosima::fastrtps::string_255 topic_name,
-    const eprosima::fastrtps::string_255 type_name, const xtypes::TypeInformation& type_information) {
+    const eprosima::fastrtps::string_255 type_name,
+    const xtypes::TypeInformation& type_information) {
   if (trace()) {
     std::cerr << "[introspect] on_type_information_received topic " << topic_name << " type "
               << type_name << '\n';
@@ -117,4 +124,4 @@ void IntrospectionParticipant::on_type_information_received(
   types_.on_type_information(type_name.to_string(), type_information);
 }
 
-}  // namespace bcnav::introspect
+}  // namespace bcnav::tools::introspect

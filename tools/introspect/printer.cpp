@@ -1,18 +1,19 @@
 // DynamicData printers (see printer.hpp). Fast DDS 2.9's DynamicData addresses struct members by
 // MemberId and array/sequence elements by index-as-MemberId; nested complex values are loaned.
-#include "bcnav_introspect/printer.hpp"
+#include "tools/introspect/printer.hpp"
 
-#include <algorithm>
-#include <cstdio>
 #include <fastrtps/types/DynamicType.h>
 #include <fastrtps/types/DynamicTypeMember.h>
 #include <fastrtps/types/MemberDescriptor.h>
 #include <fastrtps/types/TypeDescriptor.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <sstream>
 
-namespace bcnav::introspect {
+namespace bcnav::tools::introspect {
 
 namespace xt = eprosima::fastrtps::types;
 
@@ -27,7 +28,9 @@ xt::DynamicType_ptr resolve_alias(xt::DynamicType_ptr t) {
   return t;
 }
 
-bool is_list(xt::TypeKind k) { return k == xt::TK_ARRAY || k == xt::TK_SEQUENCE; }
+bool is_list(xt::TypeKind k) {
+  return k == xt::TK_ARRAY || k == xt::TK_SEQUENCE;
+}
 bool is_complex(xt::TypeKind k) {
   return k == xt::TK_STRUCTURE || k == xt::TK_UNION || is_list(k) || k == xt::TK_MAP;
 }
@@ -43,7 +46,8 @@ std::vector<Member> members_of(const xt::DynamicType_ptr& type) {
   type->get_all_members(all);
   std::vector<std::pair<std::uint32_t, Member>> v;
   for (auto& [id, m] : all) {
-    v.push_back({m->get_descriptor()->get_index(), {m->get_name(), id, resolve_alias(m->get_descriptor()->get_type())}});
+    v.push_back({m->get_descriptor()->get_index(),
+                 {m->get_name(), id, resolve_alias(m->get_descriptor()->get_type())}});
   }
   std::sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.first < b.first; });
   std::vector<Member> out;
@@ -77,21 +81,78 @@ std::string format_float(double v, int digits) {
 // The text of the primitive (or string / enum) at `id` of `data`, whose type is `type`.
 std::string primitive(const Data& d, xt::MemberId id, const xt::DynamicType_ptr& type) {
   switch (type->get_kind()) {
-    case xt::TK_BOOLEAN: { bool v = false; d.get_bool_value(v, id); return v ? "true" : "false"; }
-    case xt::TK_BYTE: { xt::octet v = 0; d.get_byte_value(v, id); return std::to_string(v); }
-    case xt::TK_INT16: { std::int16_t v = 0; d.get_int16_value(v, id); return std::to_string(v); }
-    case xt::TK_INT32: { std::int32_t v = 0; d.get_int32_value(v, id); return std::to_string(v); }
-    case xt::TK_INT64: { std::int64_t v = 0; d.get_int64_value(v, id); return std::to_string(v); }
-    case xt::TK_UINT16: { std::uint16_t v = 0; d.get_uint16_value(v, id); return std::to_string(v); }
-    case xt::TK_UINT32: { std::uint32_t v = 0; d.get_uint32_value(v, id); return std::to_string(v); }
-    case xt::TK_UINT64: { std::uint64_t v = 0; d.get_uint64_value(v, id); return std::to_string(v); }
-    case xt::TK_FLOAT32: { float v = 0; d.get_float32_value(v, id); return format_float(v, 7); }
-    case xt::TK_FLOAT64: { double v = 0; d.get_float64_value(v, id); return format_float(v, 15); }
-    case xt::TK_FLOAT128: { long double v = 0; d.get_float128_value(v, id); return format_float(static_cast<double>(v), 15); }
-    case xt::TK_CHAR8: { char v = 0; d.get_char8_value(v, id); return std::string(1, v); }
-    case xt::TK_STRING8: { std::string v; d.get_string_value(v, id); return v; }
-    case xt::TK_ENUM: { std::string v; d.get_enum_value(v, id); return v; }
-    default: return "<" + type->get_name() + ">";
+    case xt::TK_BOOLEAN: {
+      bool v = false;
+      d.get_bool_value(v, id);
+      return v ? "true" : "false";
+    }
+    case xt::TK_BYTE: {
+      xt::octet v = 0;
+      d.get_byte_value(v, id);
+      return std::to_string(v);
+    }
+    case xt::TK_INT16: {
+      std::int16_t v = 0;
+      d.get_int16_value(v, id);
+      return std::to_string(v);
+    }
+    case xt::TK_INT32: {
+      std::int32_t v = 0;
+      d.get_int32_value(v, id);
+      return std::to_string(v);
+    }
+    case xt::TK_INT64: {
+      std::int64_t v = 0;
+      d.get_int64_value(v, id);
+      return std::to_string(v);
+    }
+    case xt::TK_UINT16: {
+      std::uint16_t v = 0;
+      d.get_uint16_value(v, id);
+      return std::to_string(v);
+    }
+    case xt::TK_UINT32: {
+      std::uint32_t v = 0;
+      d.get_uint32_value(v, id);
+      return std::to_string(v);
+    }
+    case xt::TK_UINT64: {
+      std::uint64_t v = 0;
+      d.get_uint64_value(v, id);
+      return std::to_string(v);
+    }
+    case xt::TK_FLOAT32: {
+      float v = 0;
+      d.get_float32_value(v, id);
+      return format_float(v, 7);
+    }
+    case xt::TK_FLOAT64: {
+      double v = 0;
+      d.get_float64_value(v, id);
+      return format_float(v, 15);
+    }
+    case xt::TK_FLOAT128: {
+      long double v = 0;
+      d.get_float128_value(v, id);
+      return format_float(static_cast<double>(v), 15);
+    }
+    case xt::TK_CHAR8: {
+      char v = 0;
+      d.get_char8_value(v, id);
+      return std::string(1, v);
+    }
+    case xt::TK_STRING8: {
+      std::string v;
+      d.get_string_value(v, id);
+      return v;
+    }
+    case xt::TK_ENUM: {
+      std::string v;
+      d.get_enum_value(v, id);
+      return v;
+    }
+    default:
+      return "<" + type->get_name() + ">";
   }
 }
 
@@ -108,12 +169,13 @@ void text_of(const Data& d, const xt::DynamicType_ptr& type, const PrintOptions&
              std::ostringstream& out);
 
 // The members of a struct, or the elements of a list, each on its own line(s).
-void text_list(const Data& list, const xt::DynamicType_ptr& type, const PrintOptions& o,
-               int depth, const std::string& label, std::ostringstream& out) {
+void text_list(const Data& list, const xt::DynamicType_ptr& type, const PrintOptions& o, int depth,
+               const std::string& label, std::ostringstream& out) {
   const std::string indent(static_cast<std::size_t>(depth) * 2, ' ');
   const auto elem = resolve_alias(type->get_descriptor()->get_element_type());
   const std::uint32_t n = item_count(list, type);
-  const std::uint32_t shown = o.full ? n : std::min<std::uint32_t>(n, static_cast<std::uint32_t>(o.max_items));
+  const std::uint32_t shown =
+      o.full ? n : std::min<std::uint32_t>(n, static_cast<std::uint32_t>(o.max_items));
   const std::string more = shown < n ? "… (" + std::to_string(n) + " items)" : "";
   if (!is_complex(elem->get_kind())) {
     out << indent << label << ": [";
@@ -140,7 +202,8 @@ void text_of(const Data& d, const xt::DynamicType_ptr& type, const PrintOptions&
   for (const auto& m : members_of(type)) {
     const xt::TypeKind k = m.type->get_kind();
     if (!is_complex(k)) {
-      out << indent << m.name << ": " << quote_if_string(primitive(d, m.id, m.type), m.type) << '\n';
+      out << indent << m.name << ": " << quote_if_string(primitive(d, m.id, m.type), m.type)
+          << '\n';
       continue;
     }
     Loan child(d, m.id);
@@ -215,7 +278,8 @@ void csv_walk(const Data* d, const xt::DynamicType_ptr& type, const PrintOptions
 
 }  // namespace
 
-std::string to_text(const Data& data, const xt::DynamicType_ptr& type, const PrintOptions& options) {
+std::string to_text(const Data& data, const xt::DynamicType_ptr& type,
+                    const PrintOptions& options) {
   std::ostringstream out;
   text_of(data, resolve_alias(type), options, 0, out);
   return out.str();
@@ -240,40 +304,53 @@ std::string field_text(const Data& data, const xt::DynamicType_ptr& root, const 
     if (type->get_kind() == xt::TK_STRUCTURE) {
       bool found = false;
       for (const auto& m : members_of(type)) {
-        if (m.name == part) { id = m.id; next = m.type; found = true; break; }
+        if (m.name == part) {
+          id = m.id;
+          next = m.type;
+          found = true;
+          break;
+        }
       }
       if (!found) {
-        throw std::invalid_argument("field '" + path + "': " + type->get_name() + (walked.empty() ? "" : " (at " + walked + ")") +
+        throw std::invalid_argument("field '" + path + "': " + type->get_name() +
+                                    (walked.empty() ? "" : " (at " + walked + ")") +
                                     " has no member '" + part + "'");
       }
     } else if (is_list(type->get_kind())) {
       std::size_t used = 0;
       unsigned long index = 0;
-      try { index = std::stoul(part, &used); } catch (const std::exception&) { used = 0; }
+      try {
+        index = std::stoul(part, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
       if (used != part.size() || part.empty()) {
-        throw std::invalid_argument("field '" + path + "': '" + walked + "' is a list, '" + part + "' is not an index");
+        throw std::invalid_argument("field '" + path + "': '" + walked + "' is a list, '" + part +
+                                    "' is not an index");
       }
       const std::uint32_t n = item_count(*cur, type);
       if (index >= n) {
-        throw std::invalid_argument("field '" + path + "': index " + part + " out of range, '" + walked + "' has " +
-                                    std::to_string(n) + " items");
+        throw std::invalid_argument("field '" + path + "': index " + part + " out of range, '" +
+                                    walked + "' has " + std::to_string(n) + " items");
       }
       id = static_cast<xt::MemberId>(index);
       next = resolve_alias(type->get_descriptor()->get_element_type());
     } else {
-      throw std::invalid_argument("field '" + path + "': '" + walked + "' is a " + idl_kind_name(type) +
-                                  ", it has no field '" + part + "'");
+      throw std::invalid_argument("field '" + path + "': '" + walked + "' is a " +
+                                  idl_kind_name(type) + ", it has no field '" + part + "'");
     }
     walked += (walked.empty() ? "" : ".") + part;
     if (!is_complex(next->get_kind())) {
       if (!last) {
-        throw std::invalid_argument("field '" + path + "': '" + walked + "' is a " + idl_kind_name(next) +
-                                    ", it has no field '" + parts[i + 1] + "'");
+        throw std::invalid_argument("field '" + path + "': '" + walked + "' is a " +
+                                    idl_kind_name(next) + ", it has no field '" + parts[i + 1] +
+                                    "'");
       }
       return primitive(*cur, id, next);
     }
     loans.push_back(std::make_unique<Loan>(*cur, id));
-    if (loans.back()->get() == nullptr) throw std::invalid_argument("field '" + path + "': cannot read '" + walked + "'");
+    if (loans.back()->get() == nullptr)
+      throw std::invalid_argument("field '" + path + "': cannot read '" + walked + "'");
     cur = loans.back()->get();
     type = next;
   }
@@ -322,4 +399,4 @@ std::string csv_line(const std::vector<std::string>& cells) {
   return out;
 }
 
-}  // namespace bcnav::introspect
+}  // namespace bcnav::tools::introspect

@@ -1,29 +1,37 @@
 // QoS compatibility rules (see qos_match.hpp). The request/offered order of each policy is the
 // DDS specification's (section 2.2.3): the writer must offer at least what the reader requests.
-#include "bcnav_introspect/qos_match.hpp"
+#include "tools/introspect/qos_match.hpp"
 
-#include <algorithm>
 #include <fnmatch.h>
 
-namespace bcnav::introspect {
+#include <algorithm>
+
+namespace bcnav::tools::introspect {
 
 namespace {
 
 int durability_rank(dds::DurabilityQosPolicyKind k) {
   switch (k) {
-    case dds::VOLATILE_DURABILITY_QOS: return 0;
-    case dds::TRANSIENT_LOCAL_DURABILITY_QOS: return 1;
-    case dds::TRANSIENT_DURABILITY_QOS: return 2;
-    case dds::PERSISTENT_DURABILITY_QOS: return 3;
+    case dds::VOLATILE_DURABILITY_QOS:
+      return 0;
+    case dds::TRANSIENT_LOCAL_DURABILITY_QOS:
+      return 1;
+    case dds::TRANSIENT_DURABILITY_QOS:
+      return 2;
+    case dds::PERSISTENT_DURABILITY_QOS:
+      return 3;
   }
   return 0;
 }
 
 int liveliness_rank(dds::LivelinessQosPolicyKind k) {
   switch (k) {
-    case dds::AUTOMATIC_LIVELINESS_QOS: return 0;
-    case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS: return 1;
-    case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS: return 2;
+    case dds::AUTOMATIC_LIVELINESS_QOS:
+      return 0;
+    case dds::MANUAL_BY_PARTICIPANT_LIVELINESS_QOS:
+      return 1;
+    case dds::MANUAL_BY_TOPIC_LIVELINESS_QOS:
+      return 2;
   }
   return 0;
 }
@@ -35,7 +43,8 @@ bool partitions_match(std::vector<std::string> w, std::vector<std::string> r) {
   if (r.empty()) r.push_back("");
   for (const auto& a : w) {
     for (const auto& b : r) {
-      if (a == b || fnmatch(a.c_str(), b.c_str(), 0) == 0 || fnmatch(b.c_str(), a.c_str(), 0) == 0) {
+      if (a == b || fnmatch(a.c_str(), b.c_str(), 0) == 0 ||
+          fnmatch(b.c_str(), a.c_str(), 0) == 0) {
         return true;
       }
     }
@@ -51,7 +60,9 @@ std::string join(const std::vector<std::string>& v) {
 }
 
 std::string rep_name(dds::DataRepresentationId_t r) {
-  return r == dds::XCDR2_DATA_REPRESENTATION ? "XCDR2" : r == dds::XML_DATA_REPRESENTATION ? "XML" : "XCDR1";
+  return r == dds::XCDR2_DATA_REPRESENTATION ? "XCDR2"
+         : r == dds::XML_DATA_REPRESENTATION ? "XML"
+                                             : "XCDR1";
 }
 
 }  // namespace
@@ -62,7 +73,8 @@ std::vector<QosMismatch> find_mismatches(const EndpointInfo& w, const EndpointIn
     return "writer offers " + a + ", reader requests " + b;
   };
   if (w.type_name != r.type_name) {
-    out.push_back({"type_name", "writer type '" + w.type_name + "', reader type '" + r.type_name + "'"});
+    out.push_back(
+        {"type_name", "writer type '" + w.type_name + "', reader type '" + r.type_name + "'"});
   }
   if (w.keyed != r.keyed) {
     out.push_back({"topic_kind", std::string("writer is ") + (w.keyed ? "WITH_KEY" : "NO_KEY") +
@@ -89,8 +101,8 @@ std::vector<QosMismatch> find_mismatches(const EndpointInfo& w, const EndpointIn
                                      ", reader requests " + to_string(r.qos.liveliness_lease)});
   }
   if (!partitions_match(w.qos.partitions, r.qos.partitions)) {
-    out.push_back({"partition", "writer partitions " + join(w.qos.partitions) + ", reader partitions " +
-                                    join(r.qos.partitions)});
+    out.push_back({"partition", "writer partitions " + join(w.qos.partitions) +
+                                    ", reader partitions " + join(r.qos.partitions)});
   }
   // Not announced means XCDR1 on either side.
   const dds::DataRepresentationId_t wrep =
@@ -98,7 +110,8 @@ std::vector<QosMismatch> find_mismatches(const EndpointInfo& w, const EndpointIn
   auto rreps = r.qos.representations;
   if (rreps.empty()) rreps.push_back(dds::XCDR_DATA_REPRESENTATION);
   if (std::find(rreps.begin(), rreps.end(), wrep) == rreps.end()) {
-    out.push_back({"data_representation", "writer uses " + rep_name(wrep) + ", reader does not accept it"});
+    out.push_back(
+        {"data_representation", "writer uses " + rep_name(wrep) + ", reader does not accept it"});
   }
   return out;
 }
@@ -114,4 +127,4 @@ std::vector<PairMismatch> find_mismatches(const TopicInfo& topic) {
   return out;
 }
 
-}  // namespace bcnav::introspect
+}  // namespace bcnav::tools::introspect

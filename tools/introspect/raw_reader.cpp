@@ -1,12 +1,12 @@
 // RawReader and the QoS that matches discovered writers (see raw_reader.hpp).
-#include "bcnav_introspect/raw_reader.hpp"
+#include "tools/introspect/raw_reader.hpp"
 
 #include <algorithm>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <set>
 #include <stdexcept>
 
-namespace bcnav::introspect {
+namespace bcnav::tools::introspect {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
@@ -28,8 +28,10 @@ dds::DataReaderQos matching_reader_qos(const TopicInfo& topic, const RawReaderOp
   }
   // A reliable reader never matches a best-effort writer, a transient-local one never a
   // volatile writer: request the weakest any writer offers.
-  qos.reliability().kind = all_reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
-  qos.durability().kind = all_transient ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  qos.reliability().kind =
+      all_reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind =
+      all_transient ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   qos.ownership().kind = exclusive ? dds::EXCLUSIVE_OWNERSHIP_QOS : dds::SHARED_OWNERSHIP_QOS;
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = depth;
@@ -40,7 +42,8 @@ dds::DataReaderQos matching_reader_qos(const TopicInfo& topic, const RawReaderOp
   qos.data_sharing().off();
   if (!representations.empty()) {
     representations.insert(dds::XCDR_DATA_REPRESENTATION);
-    qos.type_consistency().representation.m_value.assign(representations.begin(), representations.end());
+    qos.type_consistency().representation.m_value.assign(representations.begin(),
+                                                         representations.end());
   }
   return qos;
 }
@@ -136,4 +139,4 @@ void RawReader::on_requested_incompatible_qos(dds::DataReader*,
   incompatible_.store(s.total_count);
 }
 
-}  // namespace bcnav::introspect
+}  // namespace bcnav::tools::introspect

@@ -1,9 +1,9 @@
 // RawPubSubType: serialized bytes in, the same bytes out (see raw_type.hpp).
-#include "bcnav_introspect/raw_type.hpp"
+#include "tools/introspect/raw_type.hpp"
 
 #include <cstring>
 
-namespace bcnav::introspect {
+namespace bcnav::tools::introspect {
 
 namespace rtps = eprosima::fastrtps::rtps;
 
@@ -34,9 +34,13 @@ std::function<std::uint32_t()> RawPubSubType::getSerializedSizeProvider(void* da
   return [data] { return static_cast<std::uint32_t>(static_cast<RawData*>(data)->bytes.size()); };
 }
 
-void* RawPubSubType::createData() { return new RawData(); }
+void* RawPubSubType::createData() {
+  return new RawData();
+}
 
-void RawPubSubType::deleteData(void* data) { delete static_cast<RawData*>(data); }
+void RawPubSubType::deleteData(void* data) {
+  delete static_cast<RawData*>(data);
+}
 
 bool RawPubSubType::getKey(void*, rtps::InstanceHandle_t* ihandle, bool) {
   if (!m_isGetKeyDefined) return false;
@@ -45,4 +49,4 @@ bool RawPubSubType::getKey(void*, rtps::InstanceHandle_t* ihandle, bool) {
   return true;
 }
 
-}  // namespace bcnav::introspect
+}  // namespace bcnav::tools::introspect

@@ -1,21 +1,24 @@
 // TypeResolver (see type_resolver.hpp).
-#include "bcnav_introspect/type_resolver.hpp"
+#include "tools/introspect/type_resolver.hpp"
 
 #include <fastrtps/types/DynamicType.h>
 #include <fastrtps/types/TypeObjectFactory.h>
 
-#include "bcnav_introspect/idl_writer.hpp"
-#include "wire/participant.hpp"
+#include "idl/wire/participant.hpp"
+#include "tools/introspect/idl_writer.hpp"
 
-namespace bcnav::introspect {
+namespace bcnav::tools::introspect {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
 const char* to_string(TypeSource s) {
   switch (s) {
-    case TypeSource::kTypeLookup: return "typelookup";
-    case TypeSource::kDiscovery: return "discovery";
-    case TypeSource::kGenerated: return "generated";
+    case TypeSource::kTypeLookup:
+      return "typelookup";
+    case TypeSource::kDiscovery:
+      return "discovery";
+    case TypeSource::kGenerated:
+      return "generated";
   }
   return "?";
 }
@@ -91,7 +94,8 @@ std::optional<ResolvedType> TypeResolver::resolve(const std::string& type_name,
       }
     }
     if (auto it = discovered_.find(type_name); it != discovered_.end()) {
-      return resolved_.emplace(type_name, ResolvedType{it->second, TypeSource::kDiscovery}).first->second;
+      return resolved_.emplace(type_name, ResolvedType{it->second, TypeSource::kDiscovery})
+          .first->second;
     }
   }
   if (!allow_generated) return std::nullopt;
@@ -116,4 +120,4 @@ xtypes::DynamicType_ptr TypeResolver::from_generated(const std::string& type_nam
   return factory->build_dynamic_type(type_name, id, object);
 }
 
-}  // namespace bcnav::introspect
+}  // namespace bcnav::tools::introspect

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "nav_eval/closed_loop.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/world/world_loader.hpp"
+#include "tools/nav_eval/closed_loop.hpp"
 
 namespace {
 

@@ -1,13 +1,13 @@
-#include "nav_eval/closed_loop.hpp"
+#include "tools/nav_eval/closed_loop.hpp"
 
 #include <array>
 #include <cmath>
 #include <span>
 #include <vector>
 
-#include "cells/boundary.hpp"
-#include "cells/scan_view.hpp"
-#include "simulation/simulation.hpp"
+#include "firmware_like/cells/boundary.hpp"
+#include "firmware_like/cells/scan_view.hpp"
+#include "sim_backend/simulation/simulation.hpp"
 
 namespace bcnav::tools::nav_eval {
 

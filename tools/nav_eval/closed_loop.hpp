@@ -9,10 +9,10 @@
 #include <string>
 #include <string_view>
 
-#include "cells/cell_kind.hpp"
-#include "nav/clearance_policy.hpp"
-#include "nav/cnn_paper_policy.hpp"
-#include "nav/laser_policy.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/nav/clearance_policy.hpp"
+#include "firmware_like/nav/cnn_paper_policy.hpp"
+#include "firmware_like/nav/laser_policy.hpp"
 
 namespace bcnav::tools::nav_eval {
 

@@ -15,7 +15,7 @@
 
 #include "bcnav_version.hpp"
 #include "hal/common/stop_signal.hpp"
-#include "record/recorder.hpp"
+#include "tools/record/recorder.hpp"
 
 namespace {
 
@@ -43,8 +43,9 @@ std::string human_bytes(double b) {
   return buf;
 }
 
-void print_report(const std::vector<record::TopicReport>& topics, double seconds,
-                  const record::QueueStats& q, const std::string& path, std::uint64_t on_disk) {
+void print_report(const std::vector<tools::record::TopicReport>& topics, double seconds,
+                  const tools::record::QueueStats& q, const std::string& path,
+                  std::uint64_t on_disk) {
   std::printf("%-22s %-30s %9s %11s %9s %6s %7s %7s\n", "topic", "type", "messages", "bytes",
               "rate Hz", "lost", "dropped", "schema");
   std::uint64_t messages = 0;
@@ -63,18 +64,21 @@ void print_report(const std::vector<record::TopicReport>& topics, double seconds
     lost += l + t.dropped;
   }
   std::printf("total: %llu messages, %s of samples, %s on disk in %.1f s -> %s\n",
-              static_cast<unsigned long long>(messages), human_bytes(static_cast<double>(bytes)).c_str(),
+              static_cast<unsigned long long>(messages),
+              human_bytes(static_cast<double>(bytes)).c_str(),
               human_bytes(static_cast<double>(on_disk)).c_str(), seconds, path.c_str());
   if (lost > 0) {
-    std::printf("lost: %llu samples (lost = missed by the middleware or sequence gaps, dropped = "
-                "write queue full)\n",
-                static_cast<unsigned long long>(lost));
+    std::printf(
+        "lost: %llu samples (lost = missed by the middleware or sequence gaps, dropped = "
+        "write queue full)\n",
+        static_cast<unsigned long long>(lost));
   }
-  if (q.peak_bytes > 0) std::printf("write queue peak: %s\n", human_bytes(static_cast<double>(q.peak_bytes)).c_str());
+  if (q.peak_bytes > 0)
+    std::printf("write queue peak: %s\n", human_bytes(static_cast<double>(q.peak_bytes)).c_str());
 }
 
-void write_stats(const std::string& path, const std::vector<record::TopicReport>& topics,
-                 double seconds, const record::QueueStats& q, std::uint64_t on_disk) {
+void write_stats(const std::string& path, const std::vector<tools::record::TopicReport>& topics,
+                 double seconds, const tools::record::QueueStats& q, std::uint64_t on_disk) {
   std::ofstream out(path);
   out << "{\n  \"seconds\": " << seconds << ",\n  \"bytes_on_disk\": " << on_disk
       << ",\n  \"queue_dropped\": " << q.dropped << ",\n  \"topics\": [\n";
@@ -95,7 +99,8 @@ std::set<std::string> split(const std::vector<std::string>& items) {
     std::size_t start = 0;
     while (start <= item.size()) {
       const std::size_t comma = item.find(',', start);
-      const std::string part = item.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      const std::string part =
+          item.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
       if (!part.empty()) out.insert(part);
       if (comma == std::string::npos) break;
       start = comma + 1;
@@ -126,7 +131,8 @@ int main(int argc, char** argv) {
   app.add_option("--exclude", exclude, "never these topics");
   app.add_option("--compression", compression, "chunk compression: zstd, lz4 or none")
       ->capture_default_str();
-  app.add_option("--chunk-size", chunk_bytes, "uncompressed bytes per chunk")->capture_default_str();
+  app.add_option("--chunk-size", chunk_bytes, "uncompressed bytes per chunk")
+      ->capture_default_str();
   app.add_option("--duration", duration_s,
                  "stop this many seconds after the first topic was subscribed (0 = until a "
                  "signal); the wait for topics before that is --wait's")
@@ -152,7 +158,7 @@ int main(int argc, char** argv) {
   hal::install_stop_signals();
 
   try {
-    introspect::IntrospectionParticipant participant(domain, "bcnav-record");
+    tools::introspect::IntrospectionParticipant participant(domain, "bcnav-record");
     mcap::WriterOptions wo;
     wo.compression = *comp;
     wo.chunk_bytes = chunk_bytes;
@@ -163,14 +169,16 @@ int main(int argc, char** argv) {
                                          {"bcnav_revision", bcnav::kRevision},
                                          {"fastdds_version", bcnav::kFastDdsVersion},
                                          {"compression", std::string(mcap::name_of(*comp))}});
-    record::WriteQueue queue(writer, queue_mib << 20);
-    record::RecorderOptions ro;
+    tools::record::WriteQueue queue(writer, queue_mib << 20);
+    tools::record::RecorderOptions ro;
     ro.topics = split(topics);
     ro.exclude = split(exclude);
     ro.type_timeout = std::chrono::milliseconds(static_cast<long>(type_timeout_s * 1000));
-    record::Recorder recorder(participant, writer, queue, ro);
+    tools::record::Recorder recorder(participant, writer, queue, ro);
 
-    if (!quiet) std::printf("[bcnav-record] domain %d -> %s (%s)\n", domain, path.c_str(), compression.c_str());
+    if (!quiet)
+      std::printf("[bcnav-record] domain %d -> %s (%s)\n", domain, path.c_str(),
+                  compression.c_str());
     std::fflush(stdout);
     const auto start = Clock::now();
     auto last_progress = start;
@@ -211,13 +219,13 @@ int main(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     recorder.unsubscribe();
     queue.stop();
-    const record::QueueStats qs = queue.stats();
+    const tools::record::QueueStats qs = queue.stats();
     writer.close();
     const auto report = recorder.report();
     if (!quiet || timed_out) {
       if (timed_out) {
-        std::fprintf(stderr, "bcnav-record: no topic appeared on domain %d within %.1f s\n",
-                     domain, wait_s);
+        std::fprintf(stderr, "bcnav-record: no topic appeared on domain %d within %.1f s\n", domain,
+                     wait_s);
       }
     }
     print_report(report, seconds, qs, path, writer.bytes_on_disk());

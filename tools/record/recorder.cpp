@@ -1,14 +1,14 @@
-#include "record/recorder.hpp"
+#include "tools/record/recorder.hpp"
 
 #include <atomic>
 #include <exception>
 #include <future>
 #include <optional>
 
-#include "bcnav_introspect/idl_writer.hpp"
-#include "wire/schema_text.hpp"
+#include "idl/wire/schema_text.hpp"
+#include "tools/introspect/idl_writer.hpp"
 
-namespace bcnav::record {
+namespace bcnav::tools::record {
 
 namespace {
 
@@ -59,7 +59,9 @@ Recorder::Recorder(introspect::IntrospectionParticipant& participant, mcap::Writ
                    WriteQueue& queue, RecorderOptions options)
     : participant_(participant), writer_(writer), queue_(queue), options_(std::move(options)) {}
 
-Recorder::~Recorder() { unsubscribe(); }
+Recorder::~Recorder() {
+  unsubscribe();
+}
 
 std::vector<std::string> Recorder::poll(std::vector<std::string>& notes) {
   // 1. Subscribe to every new topic now.
@@ -137,13 +139,13 @@ void Recorder::open_channel(Stream& s, const introspect::TopicInfo& t,
                     " could not be resolved; recorded without a schema");
   }
   const introspect::EndpointQos& q = t.writers.front().qos;
-  const std::uint16_t channel = writer_.add_channel(
-      schema, t.name, "cdr",
-      {{"dds_type", s.type_name},
-       {"qos", introspect::describe(q)},
-       {"reliability", introspect::to_string(q.reliability)},
-       {"durability", introspect::to_string(q.durability)},
-       {"schema_source", s.schema_source}});
+  const std::uint16_t channel =
+      writer_.add_channel(schema, t.name, "cdr",
+                          {{"dds_type", s.type_name},
+                           {"qos", introspect::describe(q)},
+                           {"reliability", introspect::to_string(q.reliability)},
+                           {"durability", introspect::to_string(q.durability)},
+                           {"schema_source", s.schema_source}});
 
   std::lock_guard lock(s.mutex);
   for (const Pending& p : s.pending) {
@@ -170,8 +172,8 @@ void Recorder::on_sample(Stream& s, const introspect::RawSample& sample) {
   if (s.channel) {
     s.queue(queue_, *s.channel, seq32, log_ns, pub_ns, sample.cdr);
   } else {
-    s.pending.push_back(
-        Pending{seq32, log_ns, pub_ns, std::vector<std::uint8_t>(sample.cdr.begin(), sample.cdr.end())});
+    s.pending.push_back(Pending{seq32, log_ns, pub_ns,
+                                std::vector<std::uint8_t>(sample.cdr.begin(), sample.cdr.end())});
   }
 }
 
@@ -207,4 +209,4 @@ std::size_t Recorder::subscribed() const {
   return streams_.size();
 }
 
-}  // namespace bcnav::record
+}  // namespace bcnav::tools::record

@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
-#include "bcnav_introspect/participant.hpp"
-#include "bcnav_introspect/raw_reader.hpp"
-#include "bcnav_introspect/type_resolver.hpp"
-#include "mcap/mcap.hpp"
-#include "record/write_queue.hpp"
+#include "idl/mcap/mcap.hpp"
+#include "tools/introspect/participant.hpp"
+#include "tools/introspect/raw_reader.hpp"
+#include "tools/introspect/type_resolver.hpp"
+#include "tools/record/write_queue.hpp"
 
-namespace bcnav::record {
+namespace bcnav::tools::record {
 
 struct RecorderOptions {
   std::set<std::string> topics;   // empty: every topic discovered
@@ -77,7 +77,7 @@ class Recorder {
   RecorderOptions options_;
   mutable std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Stream>> streams_;  // by topic
-  std::set<std::string> refused_;                             // could not subscribe: not retried
+  std::set<std::string> refused_;                           // could not subscribe: not retried
 };
 
-}  // namespace bcnav::record
+}  // namespace bcnav::tools::record

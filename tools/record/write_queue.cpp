@@ -1,14 +1,16 @@
-#include "record/write_queue.hpp"
+#include "tools/record/write_queue.hpp"
 
 #include <algorithm>
 #include <exception>
 
-namespace bcnav::record {
+namespace bcnav::tools::record {
 
 WriteQueue::WriteQueue(mcap::Writer& writer, std::uint64_t max_bytes)
     : writer_(writer), max_bytes_(max_bytes), thread_([this] { run(); }) {}
 
-WriteQueue::~WriteQueue() { stop(); }
+WriteQueue::~WriteQueue() {
+  stop();
+}
 
 bool WriteQueue::push(std::uint16_t channel, std::uint32_t sequence, std::uint64_t log_time_ns,
                       std::uint64_t publish_time_ns, std::span<const std::uint8_t> data) {
@@ -86,4 +88,4 @@ QueueStats WriteQueue::stats() const {
   return stats_;
 }
 
-}  // namespace bcnav::record
+}  // namespace bcnav::tools::record

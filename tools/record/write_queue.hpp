@@ -14,15 +14,15 @@
 #include <thread>
 #include <vector>
 
-#include "mcap/mcap.hpp"
+#include "idl/mcap/mcap.hpp"
 
-namespace bcnav::record {
+namespace bcnav::tools::record {
 
 struct QueueStats {
   std::uint64_t written = 0;
-  std::uint64_t dropped = 0;         // queue full: the writer could not keep up
-  std::uint64_t peak_bytes = 0;      // most bytes waiting at once
-  std::string error;                 // the writer's failure (disk full, ...); empty if none
+  std::uint64_t dropped = 0;     // queue full: the writer could not keep up
+  std::uint64_t peak_bytes = 0;  // most bytes waiting at once
+  std::string error;             // the writer's failure (disk full, ...); empty if none
 };
 
 class WriteQueue {
@@ -64,4 +64,4 @@ class WriteQueue {
   std::thread thread_;
 };
 
-}  // namespace bcnav::record
+}  // namespace bcnav::tools::record

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "hal/replay/replay_timeline.hpp"
-#include "wire/topics.hpp"
+#include "idl/wire/topics.hpp"
 
 namespace bcnav::tools::replay {
 
@@ -17,13 +17,14 @@ int run_info(const std::string& path);
 struct TimedOptions {
   std::string path;
   int domain = 0;
-  bcnav::replay::ReplayClock clock = bcnav::replay::ReplayClock::kLog;  // the recorded timing
-  double rate = 1.0;  // speed factor on the recorded time deltas
+  bcnav::hal::replay::ReplayClock clock =
+      bcnav::hal::replay::ReplayClock::kLog;  // the recorded timing
+  double rate = 1.0;                          // speed factor on the recorded time deltas
   bool loop = false;
   double start_s = 0.0;  // seconds into the recording, on `clock`
   double end_s = 0.0;    // 0 = to the end
   std::vector<wire::TopicId> topics;
-  int min_readers = 0;       // wait until every topic has this many matched readers
+  int min_readers = 0;          // wait until every topic has this many matched readers
   double reader_wait_s = 10.0;  // ... for at most this long, then start anyway (and say so)
 };
 // dds FILE: the recorded topics again, with their recorded timing (log time or stamps). Exit 0,

@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <string>
 
-#include "commands.hpp"
-#include "mcap/mcap.hpp"
+#include "idl/mcap/mcap.hpp"
+#include "tools/replay/commands.hpp"
 
 namespace bcnav::tools::replay {
 

@@ -9,19 +9,19 @@
 #include <thread>
 #include <vector>
 
-#include "commands.hpp"
 #include "hal/common/monotonic.hpp"
 #include "hal/replay/drive_compare.hpp"
 #include "hal/replay/mcap_source.hpp"
 #include "hal/replay/tick_assembler.hpp"
-#include "wire/participant.hpp"
+#include "idl/wire/endpoints.hpp"
+#include "idl/wire/lockstep_resend.hpp"
+#include "tools/replay/commands.hpp"
 
 namespace bcnav::tools::replay {
 
 namespace {
 
-namespace core = bcnav::replay;
-using wire::TopicId;
+namespace core = bcnav::hal::replay;
 
 using hal::monotonic_ns;  // the host clock the boards use
 
@@ -39,21 +39,13 @@ class LockstepSim final : public core::TickSink {
   LockstepSim(const LockstepOptions& o, const std::atomic<bool>& stop)
       : o_(o),
         stop_(stop),
-        participant_({.domain = o.domain, .name = "bcnav-replay"}),
-        scan_(participant_, TopicId::kScan),
-        camera_(participant_, TopicId::kCamera),
-        pose_(participant_, TopicId::kPose),
-        contact_(participant_, TopicId::kContact),
-        clock_(participant_, TopicId::kClock),
-        drive_(participant_, TopicId::kDrive,
-               [this](const msg::DriveCommand& c, const wire::dds::SampleInfo&) {
-                 {
-                   std::lock_guard lock(mutex_);
-                   answers_.push_back(
-                       {c.answers_tick(), {c.linear_mps(), c.angular_rps(), c.flags()}});
-                 }
-                 cv_.notify_one();
-               }) {}
+        wire_({.domain = o.domain, .name = "bcnav-replay"}, [this](const msg::DriveCommand& c) {
+          {
+            std::lock_guard lock(mutex_);
+            answers_.push_back({c.answers_tick(), {c.linear_mps(), c.angular_rps(), c.flags()}});
+          }
+          cv_.notify_one();
+        }) {}
 
   bool on_tick(const core::AssembledTick& t) override {
     if (stop_.load()) return false;
@@ -61,7 +53,7 @@ class LockstepSim final : public core::TickSink {
     const std::uint64_t tick = t.tick->tick();
     comparator_.tick_replayed(tick);
     publish(t, /*repeat=*/false);
-    std::int64_t resend_at = monotonic_ns() + ns(o_.resend_after_s);
+    wire::ResendSchedule resend(o_.resend_after_s, monotonic_ns());
     const std::int64_t give_up = monotonic_ns() + ns(o_.answer_timeout_s);
     std::unique_lock lock(mutex_);
     for (;;) {
@@ -80,13 +72,11 @@ class LockstepSim final : public core::TickSink {
                                 " s (is bcnav-controller --clock lockstep running on domain " +
                                 std::to_string(o_.domain) + "?)");
       }
-      if (now >= resend_at) {
-        // A late joiner or a lost sample: the same tick again (scan, pose, camera, SimTick).
+      if (resend.due(now)) {
         lock.unlock();
         publish(t, /*repeat=*/true);
         ++resends_;
         lock.lock();
-        resend_at = now + ns(o_.resend_after_s);
       }
       cv_.wait_for(lock, std::chrono::milliseconds(20));
     }
@@ -109,12 +99,10 @@ class LockstepSim final : public core::TickSink {
   void wait_for_peers() {
     peers_waited_ = true;
     const std::int64_t until = monotonic_ns() + ns(o_.peer_wait_s);
-    while (!stop_.load() && monotonic_ns() < until &&
-           (drive_.current() == 0 || clock_.current() == 0 || scan_.current() == 0 ||
-            pose_.current() == 0)) {
+    while (!stop_.load() && monotonic_ns() < until && !wire_.controller_matched(1)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    if (drive_.current() == 0) {
+    if (wire_.drive.current() == 0) {
       std::printf("[bcnav-replay] no controller matched after %.1f s; starting anyway\n",
                   o_.peer_wait_s);
       std::fflush(stdout);
@@ -125,17 +113,16 @@ class LockstepSim final : public core::TickSink {
     auto count = [this](bool ok) {
       if (!ok) ++refused_;
     };
-    if (t.scan) count(scan_.publish([&](msg::LaserScan& s) { s = *t.scan; }));
-    if (t.pose) count(pose_.publish([&](msg::Pose2D& s) { s = *t.pose; }));
-    if (t.camera) count(camera_.publish([&](msg::CameraFrame& s) { s = *t.camera; }));
-    // Contacts are events, delivered reliably once: a repeat does not resend them.
-    if (!repeat) {
+    if (t.scan) count(wire_.scan.publish([&](msg::LaserScan& s) { s = *t.scan; }));
+    if (t.pose) count(wire_.pose.publish([&](msg::Pose2D& s) { s = *t.pose; }));
+    if (t.camera) count(wire_.camera.publish([&](msg::CameraFrame& s) { s = *t.camera; }));
+    if (wire::publishes_contacts(repeat)) {
       for (const msg::Contact& c : t.contacts) {
-        count(contact_.publish([&](msg::Contact& s) { s = c; }));
+        count(wire_.contact.publish([&](msg::Contact& s) { s = c; }));
       }
     }
     // A listed sample the recording lacks is not listed: the controller would wait for it.
-    count(clock_.publish([&](msg::SimTick& s) {
+    count(wire_.clock.publish([&](msg::SimTick& s) {
       s = *t.tick;
       s.published(static_cast<std::uint8_t>(t.tick->published() & ~t.missing));
     }));
@@ -143,16 +130,10 @@ class LockstepSim final : public core::TickSink {
 
   const LockstepOptions& o_;
   const std::atomic<bool>& stop_;
-  wire::Participant participant_;
-  wire::Writer<msg::LaserScanPubSubType> scan_;
-  wire::Writer<msg::CameraFramePubSubType> camera_;
-  wire::Writer<msg::Pose2DPubSubType> pose_;
-  wire::Writer<msg::ContactPubSubType> contact_;
-  wire::Writer<msg::SimTickPubSubType> clock_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<Answer> answers_;  // under mutex_: from the drive reader's listener thread
-  wire::Reader<msg::DriveCommandPubSubType> drive_;  // last: its listener uses the above
+  wire::SimEndpoints wire_;      // after the above: its drive listener uses them
   core::DriveComparator comparator_;
   bool peers_waited_ = false;
   std::uint64_t resends_ = 0;

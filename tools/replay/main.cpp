@@ -5,9 +5,9 @@
 #include <CLI/CLI.hpp>
 #include <sstream>
 
-#include "commands.hpp"
 #include "hal/common/stop_signal.hpp"
-#include "republisher.hpp"
+#include "tools/replay/commands.hpp"
+#include "tools/replay/republisher.hpp"
 
 int main(int argc, char** argv) {
   using namespace bcnav::tools::replay;
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     }
     timed.topics.push_back(*id);
   }
-  timed.clock = *bcnav::replay::parse_replay_clock(clock);  // checked by IsMember above
+  timed.clock = *bcnav::hal::replay::parse_replay_clock(clock);  // checked by IsMember above
   if (use_lockstep) {
     lockstep.path = timed.path;
     lockstep.domain = timed.domain;

@@ -1,4 +1,4 @@
-#include "republisher.hpp"
+#include "tools/replay/republisher.hpp"
 
 #include "bcnav_msgs/ActivationsPubSubTypes.h"
 #include "bcnav_msgs/CameraFramePubSubTypes.h"
@@ -19,8 +19,9 @@ class Republisher final : public TopicRepublisher {
  public:
   Republisher(wire::Participant& p, wire::TopicId id)
       : writer_(p, id), decoded_(std::make_unique<typename PubSubType::type>()) {}
-  std::int64_t decode(const std::string& source, const bcnav::replay::RecordedMessage& m) override {
-    bcnav::replay::decode_cdr(type_, source, m, *decoded_);
+  std::int64_t decode(const std::string& source,
+                      const bcnav::hal::replay::RecordedMessage& m) override {
+    bcnav::hal::replay::decode_cdr(type_, source, m, *decoded_);
     return decoded_->header().stamp_ns();  // every bcnav type begins with its SampleHeader
   }
   bool publish() override {
@@ -29,9 +30,9 @@ class Republisher final : public TopicRepublisher {
   const wire::MatchCounter& matches() const override { return writer_; }
   bool flush(std::chrono::milliseconds timeout) override {
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
-    return writer_.raw().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-               static_cast<std::int32_t>(ns / 1'000'000'000),
-               static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
+    return writer_.raw().wait_for_acknowledgments(
+               eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1'000'000'000),
+                                              static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
 

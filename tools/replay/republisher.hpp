@@ -12,17 +12,17 @@
 #include <string_view>
 
 #include "hal/replay/message_source.hpp"
-#include "wire/participant.hpp"
+#include "idl/wire/participant.hpp"
 
 namespace bcnav::tools::replay {
 
 class TopicRepublisher {
  public:
   virtual ~TopicRepublisher() = default;
-  // Decodes `m` into the sample to publish next (throws bcnav::replay::ReplayError naming
+  // Decodes `m` into the sample to publish next (throws bcnav::hal::replay::ReplayError naming
   // source, topic and index) and returns its header stamp, for a replay paced by stamps.
   virtual std::int64_t decode(const std::string& source,
-                              const bcnav::replay::RecordedMessage& m) = 0;
+                              const bcnav::hal::replay::RecordedMessage& m) = 0;
   // Publishes the last decoded sample; false when the middleware refused it.
   virtual bool publish() = 0;
   virtual const wire::MatchCounter& matches() const = 0;

@@ -6,12 +6,12 @@
 #include <map>
 #include <thread>
 
-#include "commands.hpp"
 #include "hal/common/monotonic.hpp"
 #include "hal/replay/log_time_order.hpp"
 #include "hal/replay/mcap_source.hpp"
 #include "hal/replay/replay_timeline.hpp"
-#include "republisher.hpp"
+#include "tools/replay/commands.hpp"
+#include "tools/replay/republisher.hpp"
 
 namespace bcnav::tools::replay {
 
@@ -56,8 +56,10 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
       if (!ready()) {
-        std::fprintf(stderr, "bcnav-replay: not every topic has %d reader(s) after %.1f s; "
-                     "publishing anyway\n", o.min_readers, o.reader_wait_s);
+        std::fprintf(stderr,
+                     "bcnav-replay: not every topic has %d reader(s) after %.1f s; "
+                     "publishing anyway\n",
+                     o.min_readers, o.reader_wait_s);
       }
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -65,22 +67,22 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
     std::uint64_t published = 0, failed = 0;
     int pass = 0;
     do {
-      bcnav::replay::McapSource file(o.path);
+      bcnav::hal::replay::McapSource file(o.path);
       // The file's order is the recorder's, not always log-time order (docs/tools.md).
-      bcnav::replay::LogTimeOrder source(file, kReorderWindowNs);
-      const bool by_stamp = o.clock == bcnav::replay::ReplayClock::kStamp;
-      bcnav::replay::ReplayTimeline timeline =
-          by_stamp ? bcnav::replay::ReplayTimeline(static_cast<std::int64_t>(kReorderWindowNs))
-                   : bcnav::replay::ReplayTimeline();
+      bcnav::hal::replay::LogTimeOrder source(file, kReorderWindowNs);
+      const bool by_stamp = o.clock == bcnav::hal::replay::ReplayClock::kStamp;
+      bcnav::hal::replay::ReplayTimeline timeline =
+          by_stamp ? bcnav::hal::replay::ReplayTimeline(static_cast<std::int64_t>(kReorderWindowNs))
+                   : bcnav::hal::replay::ReplayTimeline();
       std::optional<std::int64_t> wall0;
-      source.read([&](const bcnav::replay::RecordedMessage& m) {
+      source.read([&](const bcnav::hal::replay::RecordedMessage& m) {
         if (stop.load()) return false;
         const auto w = writers.find(std::string(m.topic));
         if (w == writers.end()) return true;  // only the published topics make the time line
         const std::int64_t stamp = w->second->decode(source.name(), m);
-        const double at_s =
-            static_cast<double>(timeline.offset_ns(
-                by_stamp ? stamp : static_cast<std::int64_t>(m.log_time_ns))) * 1e-9;
+        const double at_s = static_cast<double>(timeline.offset_ns(
+                                by_stamp ? stamp : static_cast<std::int64_t>(m.log_time_ns))) *
+                            1e-9;
         if (at_s < o.start_s) return true;
         if (o.end_s > 0.0 && at_s > o.end_s) return false;
         if (!wall0) wall0 = monotonic_ns();
@@ -94,12 +96,12 @@ int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
                      static_cast<unsigned long long>(d.offset), d.what.c_str());
       }
       ++pass;
-      std::printf("[bcnav-replay] pass %d: %llu samples published, %llu refused, %llu out of "
-                  "log-time order by more than %.0f s",
-                  pass, static_cast<unsigned long long>(published),
-                  static_cast<unsigned long long>(failed),
-                  static_cast<unsigned long long>(source.late()),
-                  static_cast<double>(kReorderWindowNs) * 1e-9);
+      std::printf(
+          "[bcnav-replay] pass %d: %llu samples published, %llu refused, %llu out of "
+          "log-time order by more than %.0f s",
+          pass, static_cast<unsigned long long>(published), static_cast<unsigned long long>(failed),
+          static_cast<unsigned long long>(source.late()),
+          static_cast<double>(kReorderWindowNs) * 1e-9);
       if (by_stamp) {
         std::printf(", paced by stamps, %llu clock restart(s)",
                     static_cast<unsigned long long>(timeline.restarts()));

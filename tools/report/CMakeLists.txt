@@ -8,7 +8,6 @@ add_library(bcnav_report_plot STATIC
   plot/colormap.cpp   # viridis and the colour bar
   plot/axes.cpp       # data -> pixels, frame, lines, points, bars, legend
   plot/polar.cpp)     # egocentric polar plot of the cells
-target_include_directories(bcnav_report_plot PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(bcnav_report_plot PUBLIC opencv_core opencv_imgproc)
 bcnav_project_target(bcnav_report_plot)
 

@@ -1,4 +1,4 @@
-#include "report/camera_frames.hpp"
+#include "tools/report/camera_frames.hpp"
 
 #include <algorithm>
 #include <map>
@@ -12,7 +12,7 @@
 namespace bcnav::tools::report {
 
 std::vector<CameraSnapshot> read_snapshots(const std::string& recording, int n) {
-  replay::McapSource source(recording);
+  hal::replay::McapSource source(recording);
   // Pass 1: the activations (small); pass 2 decodes only the camera frames picked from them.
   // Two passes keep at most n images in memory for recordings of any length.
   struct Act {
@@ -22,9 +22,9 @@ std::vector<CameraSnapshot> read_snapshots(const std::string& recording, int n) 
   std::vector<Act> acts;
   msg::ActivationsPubSubType act_type;
   msg::Activations a;
-  source.read([&](const replay::RecordedMessage& m) {
+  source.read([&](const hal::replay::RecordedMessage& m) {
     if (m.topic != "bcnav/activations") return true;
-    replay::decode_cdr(act_type, recording, m, a);
+    hal::replay::decode_cdr(act_type, recording, m, a);
     Act x{a.header().stamp_ns(), {}};
     x.snap.count = std::min<int>(a.count(), 24);
     x.snap.predicted.assign(a.predicted().begin(), a.predicted().begin() + x.snap.count);
@@ -39,20 +39,21 @@ std::vector<CameraSnapshot> read_snapshots(const std::string& recording, int n) 
   std::map<std::int64_t, std::size_t> wanted;  // stamp -> index in out
   for (int i = 0; i < n; ++i) {
     // Centres of n equal slices: avoids the very first frame (often before the robot moved).
-    const auto k = std::min(acts.size() - 1,
-                            static_cast<std::size_t>((i + 0.5) * static_cast<double>(acts.size()) / n));
+    const auto k =
+        std::min(acts.size() - 1,
+                 static_cast<std::size_t>((i + 0.5) * static_cast<double>(acts.size()) / n));
     if (wanted.contains(acts[k].stamp)) continue;
     wanted[acts[k].stamp] = out.size();
     CameraSnapshot s = acts[k].snap;
     s.t_s = static_cast<double>(acts[k].stamp - t0) * 1e-9;
     out.push_back(std::move(s));
   }
-  replay::McapSource again(recording);
+  hal::replay::McapSource again(recording);
   msg::CameraFramePubSubType cam_type;
   auto f = std::make_unique<msg::CameraFrame>();  // 192 KiB: not on the stack
-  again.read([&](const replay::RecordedMessage& m) {
+  again.read([&](const hal::replay::RecordedMessage& m) {
     if (m.topic != "bcnav/camera") return true;
-    replay::decode_cdr(cam_type, recording, m, *f);
+    hal::replay::decode_cdr(cam_type, recording, m, *f);
     const auto it = wanted.find(f->header().stamp_ns());
     if (it == wanted.end()) return true;
     const int w = f->width(), h = f->height(), step = f->step_bytes();

@@ -10,8 +10,8 @@
 namespace bcnav::tools::report {
 
 struct CameraSnapshot {
-  double t_s = 0;      // from the first activations message of the recording
-  cv::Mat3b image;     // BGR, as recorded (empty when the frame was not found)
+  double t_s = 0;   // from the first activations message of the recording
+  cv::Mat3b image;  // BGR, as recorded (empty when the frame was not found)
   int count = 0;
   std::vector<float> predicted, target;
   float loss = 0;

@@ -1,4 +1,4 @@
-#include "report/html.hpp"
+#include "tools/report/html.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -12,12 +12,23 @@ std::string html_escape(std::string_view s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -160,8 +171,8 @@ std::string render_page(const Page& page) {
     o << s.html;
     for (const auto& f : s.figures) {
       o << "<figure><a href=\"" << html_escape(f.file) << "\"><img src=\"" << html_escape(f.file)
-        << "\" alt=\"" << html_escape(f.caption) << "\"></a><figcaption>"
-        << html_escape(f.caption) << "</figcaption></figure>\n";
+        << "\" alt=\"" << html_escape(f.caption) << "\"></a><figcaption>" << html_escape(f.caption)
+        << "</figcaption></figure>\n";
     }
     o << "</section>\n";
   }

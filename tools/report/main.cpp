@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "report/report.hpp"
+#include "tools/report/report.hpp"
 
 int main(int argc, char** argv) {
   using namespace bcnav::tools::report;

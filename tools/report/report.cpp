@@ -1,4 +1,4 @@
-#include "report/report.hpp"
+#include "tools/report/report.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -13,13 +13,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "analysis/manifest.hpp"
-#include "analysis/track.hpp"
-#include "report/camera_frames.hpp"
-#include "report/figures/figures.hpp"
-#include "report/html.hpp"
-#include "report/results_file.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/world/world_loader.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/analysis/track.hpp"
+#include "tools/report/camera_frames.hpp"
+#include "tools/report/figures/figures.hpp"
+#include "tools/report/html.hpp"
+#include "tools/report/results_file.hpp"
 
 namespace bcnav::tools::report {
 
@@ -43,7 +43,9 @@ std::string fmt(double v, int decimals) {
   return b;
 }
 
-bool is_boundary_cells(const std::string& cells) { return !cells.empty() && cells[0] == 'b'; }
+bool is_boundary_cells(const std::string& cells) {
+  return !cells.empty() && cells[0] == 'b';
+}
 
 class Builder {
  public:
@@ -84,7 +86,8 @@ class Builder {
       return o.str();
     };
     rows.push_back({"protocol", m.protocol});
-    rows.push_back({"segment / test episode (s)", fmt(m.segment_s, 0) + " / " + fmt(m.test_episode_s, 0)});
+    rows.push_back(
+        {"segment / test episode (s)", fmt(m.segment_s, 0) + " / " + fmt(m.test_episode_s, 0)});
     rows.push_back({"cycles", std::to_string(m.cycles)});
     rows.push_back({"training worlds", join(m.train_worlds)});
     rows.push_back({"test worlds", join(m.test_worlds)});
@@ -136,7 +139,8 @@ class Builder {
     std::vector<std::string> tries;
     if (!r.world_path.empty()) {
       tries.push_back(r.world_path);
-      if (fs::path(r.world_path).is_relative()) tries.push_back((fs::path(dir_) / r.world_path).string());
+      if (fs::path(r.world_path).is_relative())
+        tries.push_back((fs::path(dir_) / r.world_path).string());
     }
     if (!r.world.empty()) tries.push_back(r.world);
     std::string last_error = "no world named in experiment.json";
@@ -155,7 +159,8 @@ class Builder {
 
   std::string save(const cv::Mat3b& img, const std::string& name) {
     const std::string path = (fs::path(out_dir_) / (name + ".png")).string();
-    if (img.empty() || !cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write PNG");
+    if (img.empty() || !cv::imwrite(path, img))
+      throw std::runtime_error(path + ": cannot write PNG");
     out_.figures.push_back(path);
     return name + ".png";
   }
@@ -184,9 +189,10 @@ class Builder {
       for (const auto* r : runs) tr.push_back({r, track(*r)});
       const std::string title =
           "Training loss, " + key.first + ", seed " + std::to_string(key.second);
-      s.figures.push_back({save(figures::training_loss(tr, title, manifest_.train_worlds),
-                                "loss_" + safe_name(key.first) + "_seed" + std::to_string(key.second)),
-                           title + ": every training sample's loss before its update, in run order"});
+      s.figures.push_back(
+          {save(figures::training_loss(tr, title, manifest_.train_worlds),
+                "loss_" + safe_name(key.first) + "_seed" + std::to_string(key.second)),
+           title + ": every training sample's loss before its update, in run order"});
     }
     if (groups.empty()) s.paragraphs.push_back("No finished training runs in this experiment.");
     page_.sections.push_back(std::move(s));
@@ -218,8 +224,7 @@ class Builder {
       const Track& t = *track(*r);
       const sim::World* w = world(*r);
       const std::string tag = safe_name(r->variant) + "_" + safe_name(r->world);
-      const std::string who =
-          r->variant + " (seed " + std::to_string(r->seed) + ") in " + r->world;
+      const std::string who = r->variant + " (seed " + std::to_string(r->seed) + ") in " + r->world;
       if (t.frames.empty()) {
         loss.paragraphs.push_back(r->id + ": the recording has no activations; no map figures.");
         continue;
@@ -229,9 +234,9 @@ class Builder {
         continue;
       }
       if (is_boundary_cells(t.cells.empty() ? r->cells : t.cells)) {
-        traj.figures.push_back({save(figures::allocentric(*w, t, "N/S/E/W cells, " + who),
-                                     "allocentric_" + tag),
-                                who + ": cells looking North, South, East, West in the world frame"});
+        traj.figures.push_back(
+            {save(figures::allocentric(*w, t, "N/S/E/W cells, " + who), "allocentric_" + tag),
+             who + ": cells looking North, South, East, West in the world frame"});
       }
       loss.figures.push_back(
           {save(figures::loss_map(*w, t, "Loss along the trajectory, " + who), "lossmap_" + tag),
@@ -242,18 +247,18 @@ class Builder {
         for (int c : options_.grid_cells) {
           if (c >= 0 && c < 24) cells.push_back(c);
         }
-        grid.figures.push_back({save(figures::grid_cells(*w, t, cells, "Grid cells, " + who),
-                                     "grid_" + tag),
-                                who + ": the grid-cell function over the floor, its values at the "
-                                      "visited points, and the CNN's predictions there"});
+        grid.figures.push_back(
+            {save(figures::grid_cells(*w, t, cells, "Grid cells, " + who), "grid_" + tag),
+             who + ": the grid-cell function over the floor, its values at the "
+                   "visited points, and the CNN's predictions there"});
       }
       if (options_.camera_frames > 0 && is_boundary_cells(t.cells.empty() ? r->cells : t.cells)) {
         const auto snaps =
             read_snapshots((fs::path(dir_) / r->recording).string(), options_.camera_frames);
-        cams.figures.push_back({save(figures::camera_polar(snaps, "Camera and cells, " + who),
-                                     "camera_" + tag),
-                                who + ": evenly spaced frames, predicted (blue) and laser target "
-                                      "(orange) cells"});
+        cams.figures.push_back(
+            {save(figures::camera_polar(snaps, "Camera and cells, " + who), "camera_" + tag),
+             who + ": evenly spaced frames, predicted (blue) and laser target "
+                   "(orange) cells"});
       }
     }
     if (shown.empty()) loss.paragraphs.push_back("No finished test runs in this experiment.");
@@ -294,11 +299,11 @@ class Builder {
     const auto table = [](const std::vector<analysis::GroupResult>& gs, bool per_group) {
       std::vector<std::string> head{"variant"};
       if (per_group) head.insert(head.end(), {"seed", "test world"});
-      head.insert(head.end(),
-                  {"episodes", "collision-free", "distance (m)", "contacts", "contacts / 100 m",
-                   "coverage", "coverage / laser", "blocked", "blocked - laser (points)", "frames",
-                   "MSE", "cell 0 MSE", "front MSE", "mean-baseline MSE", "blocked ahead right",
-                   "false-open", "false-blocked"});
+      head.insert(
+          head.end(),
+          {"episodes", "collision-free", "distance (m)", "contacts", "contacts / 100 m", "coverage",
+           "coverage / laser", "blocked", "blocked - laser (points)", "frames", "MSE", "cell 0 MSE",
+           "front MSE", "mean-baseline MSE", "blocked ahead right", "false-open", "false-blocked"});
       std::vector<std::vector<std::string>> rows{head};
       for (const auto& g : gs) {
         std::vector<std::string> row{g.variant};
@@ -306,7 +311,9 @@ class Builder {
         // MSEs of no frames are not measured (the analysis leaves them 0).
         const auto mse = [&](double v) { return g.frames > 0 ? fmt(v, 4) : std::string("-"); };
         // Fractions as percentages; absent (NaN, e.g. an older results.json) as "-".
-        const auto percent = [](double v) { return std::isfinite(v) ? fmt(100 * v, 1) + "%" : "-"; };
+        const auto percent = [](double v) {
+          return std::isfinite(v) ? fmt(100 * v, 1) + "%" : "-";
+        };
         const auto points = [](double v) {
           return std::isfinite(v) ? (v >= 0 ? "+" : "") + fmt(100 * v, 1) : std::string("-");
         };
@@ -347,8 +354,7 @@ class Builder {
       b << f.rdbuf();
       s.html = markdown_to_html(b.str());
     } else {
-      s.paragraphs.push_back(md.string() +
-                             " not found.");
+      s.paragraphs.push_back(md.string() + " not found.");
     }
     page_.sections.push_back(std::move(s));
   }

@@ -11,7 +11,7 @@
 namespace bcnav::tools::report {
 
 struct ReportOptions {
-  int camera_frames = 4;               // snapshots per test world
+  int camera_frames = 4;                  // snapshots per test world
   std::vector<int> grid_cells{0, 8, 16};  // grid cells shown for the g24 variant
 };
 

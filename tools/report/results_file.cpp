@@ -1,4 +1,4 @@
-#include "report/results_file.hpp"
+#include "tools/report/results_file.hpp"
 
 #include <filesystem>
 #include <utility>

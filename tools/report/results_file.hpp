@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "analysis/manifest.hpp"
-#include "analysis/results.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/analysis/results.hpp"
 
 namespace bcnav::tools::report {
 

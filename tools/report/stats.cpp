@@ -1,4 +1,4 @@
-#include "report/stats.hpp"
+#include "tools/report/stats.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,7 +27,8 @@ std::vector<double> moving_average(const std::vector<double>& v, std::size_t win
 double percentile(std::vector<double> v, double q) {
   std::erase_if(v, [](double x) { return !std::isfinite(x); });
   if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  const auto k =
+      static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }

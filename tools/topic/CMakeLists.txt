@@ -6,7 +6,6 @@ add_executable(bcnav-topic
   echo.cpp
   rate.cpp    # hz and bw
   info.cpp)
-target_include_directories(bcnav-topic PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bcnav-topic PRIVATE bcnav_introspect bcnav_hal CLI11::CLI11)
 bcnav_project_target(bcnav-topic)
 install(TARGETS bcnav-topic RUNTIME DESTINATION bin)

@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "bcnav_introspect/participant.hpp"
 #include "hal/common/stop_signal.hpp"
+#include "tools/introspect/participant.hpp"
 
-namespace bcnav::topic {
+namespace bcnav::tools::topic {
 
 struct CommonOptions {
   int domain = 0;
@@ -32,8 +32,8 @@ bool sleep_until_unless_stopped(std::chrono::steady_clock::time_point until);
 std::chrono::milliseconds to_ms(double seconds);
 
 // Waits for a writer of `name` (throws UserError naming topic, domain and timeout).
-introspect::TopicInfo wait_for_topic(introspect::IntrospectionParticipant& p, const std::string& name,
-                                     const CommonOptions& o);
+introspect::TopicInfo wait_for_topic(introspect::IntrospectionParticipant& p,
+                                     const std::string& name, const CommonOptions& o);
 
 int run_list(const CommonOptions& o);
 int run_echo(const CommonOptions& o, const std::string& topic, bool once, bool full,
@@ -41,4 +41,4 @@ int run_echo(const CommonOptions& o, const std::string& topic, bool once, bool f
 int run_hz(const CommonOptions& o, const std::string& topic, std::size_t window, bool bandwidth);
 int run_info(const CommonOptions& o, const std::string& topic);
 
-}  // namespace bcnav::topic
+}  // namespace bcnav::tools::topic

@@ -1,20 +1,20 @@
 // bcnav-topic echo: samples of a topic decoded with the DynamicType the TypeResolver found,
 // printed as text, one field, or CSV. The listener thread only copies the bytes; decoding and
 // printing happen on the main thread, so a slow terminal never stalls the middleware.
+#include <fastrtps/types/DynamicDataFactory.h>
+
 #include <condition_variable>
 #include <deque>
 #include <iostream>
 #include <mutex>
 #include <vector>
 
-#include <fastrtps/types/DynamicDataFactory.h>
+#include "tools/introspect/decoder.hpp"
+#include "tools/introspect/printer.hpp"
+#include "tools/introspect/raw_reader.hpp"
+#include "tools/topic/common.hpp"
 
-#include "bcnav_introspect/decoder.hpp"
-#include "bcnav_introspect/printer.hpp"
-#include "bcnav_introspect/raw_reader.hpp"
-#include "common.hpp"
-
-namespace bcnav::topic {
+namespace bcnav::tools::topic {
 
 int run_echo(const CommonOptions& o, const std::string& topic_name, bool once, bool full,
              const std::string& field, bool csv, long count) {
@@ -36,7 +36,8 @@ int run_echo(const CommonOptions& o, const std::string& topic_name, bool once, b
       (void)introspect::field_text(*empty, resolved->type, field, po);
     } catch (const std::invalid_argument& e) {
       // An index beyond an empty sequence is fine here; an unknown member is not.
-      if (std::string(e.what()).find("out of range") == std::string::npos) throw UserError(e.what());
+      if (std::string(e.what()).find("out of range") == std::string::npos)
+        throw UserError(e.what());
     }
   }
   if (once) count = 1;
@@ -88,4 +89,4 @@ int run_echo(const CommonOptions& o, const std::string& topic_name, bool once, b
   return 0;
 }
 
-}  // namespace bcnav::topic
+}  // namespace bcnav::tools::topic

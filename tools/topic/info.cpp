@@ -2,18 +2,18 @@
 // with its QoS, and every writer/reader pair that does not match, with the policy to blame.
 #include <iostream>
 
-#include "bcnav_introspect/idl_writer.hpp"
-#include "bcnav_introspect/qos_match.hpp"
-#include "common.hpp"
+#include "tools/introspect/idl_writer.hpp"
+#include "tools/introspect/qos_match.hpp"
+#include "tools/topic/common.hpp"
 
-namespace bcnav::topic {
+namespace bcnav::tools::topic {
 
 namespace {
 void print_endpoint(const introspect::EndpointInfo& e) {
   std::cout << "  " << (e.kind == introspect::EndpointKind::kWriter ? "writer " : "reader ")
-            << introspect::to_string(e.guid) << "  participant '" << e.participant_name << "'  type "
-            << e.type_name << (e.keyed ? " (keyed)" : "") << "\n    qos: " << introspect::describe(e.qos)
-            << '\n';
+            << introspect::to_string(e.guid) << "  participant '" << e.participant_name
+            << "'  type " << e.type_name << (e.keyed ? " (keyed)" : "")
+            << "\n    qos: " << introspect::describe(e.qos) << '\n';
 }
 }  // namespace
 
@@ -54,12 +54,12 @@ int run_info(const CommonOptions& o, const std::string& topic_name) {
   const auto mismatches = introspect::find_mismatches(*topic);
   std::cout << "qos mismatches: " << mismatches.size() << '\n';
   for (const auto& m : mismatches) {
-    std::cout << "  writer " << introspect::to_string(m.writer.guid) << " ('" << m.writer.participant_name
-              << "') x reader " << introspect::to_string(m.reader.guid) << " ('" << m.reader.participant_name
-              << "'):\n";
+    std::cout << "  writer " << introspect::to_string(m.writer.guid) << " ('"
+              << m.writer.participant_name << "') x reader " << introspect::to_string(m.reader.guid)
+              << " ('" << m.reader.participant_name << "'):\n";
     for (const auto& r : m.reasons) std::cout << "    " << r.policy << ": " << r.detail << '\n';
   }
   return 0;
 }
 
-}  // namespace bcnav::topic
+}  // namespace bcnav::tools::topic

@@ -3,9 +3,9 @@
 #include <iostream>
 #include <set>
 
-#include "common.hpp"
+#include "tools/topic/common.hpp"
 
-namespace bcnav::topic {
+namespace bcnav::tools::topic {
 
 int run_list(const CommonOptions& o) {
   introspect::IntrospectionParticipant p(o.domain, "bcnav-topic");
@@ -27,4 +27,4 @@ int run_list(const CommonOptions& o) {
   return 0;
 }
 
-}  // namespace bcnav::topic
+}  // namespace bcnav::tools::topic

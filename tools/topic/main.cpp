@@ -4,10 +4,10 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "common.hpp"
+#include "tools/topic/common.hpp"
 
 int main(int argc, char** argv) {
-  using namespace bcnav::topic;
+  using namespace bcnav::tools::topic;
   CLI::App app{"bcnav-topic: list, echo, hz, bw and info of the topics on a DDS domain"};
   app.require_subcommand(1);
   CommonOptions o;

@@ -5,13 +5,14 @@
 #include <iostream>
 #include <mutex>
 
-#include "bcnav_introspect/raw_reader.hpp"
-#include "common.hpp"
-#include "window_stats.hpp"
+#include "tools/introspect/raw_reader.hpp"
+#include "tools/topic/common.hpp"
+#include "tools/topic/window_stats.hpp"
 
-namespace bcnav::topic {
+namespace bcnav::tools::topic {
 
-int run_hz(const CommonOptions& o, const std::string& topic_name, std::size_t window, bool bandwidth) {
+int run_hz(const CommonOptions& o, const std::string& topic_name, std::size_t window,
+           bool bandwidth) {
   introspect::IntrospectionParticipant p(o.domain, "bcnav-topic");
   const introspect::TopicInfo topic = wait_for_topic(p, topic_name, o);
   std::mutex mutex;
@@ -23,8 +24,8 @@ int run_hz(const CommonOptions& o, const std::string& topic_name, std::size_t wi
     ++total;
   });
   const auto start = std::chrono::steady_clock::now();
-  const auto deadline = o.duration_s > 0 ? start + to_ms(o.duration_s)
-                                         : std::chrono::steady_clock::time_point::max();
+  const auto deadline =
+      o.duration_s > 0 ? start + to_ms(o.duration_s) : std::chrono::steady_clock::time_point::max();
   // Print on a fixed one-second schedule (never drifting), and once more at the deadline.
   auto next = start;
   bool first = true;
@@ -47,15 +48,16 @@ int run_hz(const CommonOptions& o, const std::string& topic_name, std::size_t wi
       std::snprintf(line, sizeof line, "%s: measuring (%llu received while matching)",
                     topic_name.c_str(), static_cast<unsigned long long>(n));
     } else if (s.samples < 2) {
-      std::snprintf(line, sizeof line, "%s: waiting for samples (%llu received)", topic_name.c_str(),
-                    static_cast<unsigned long long>(n));
+      std::snprintf(line, sizeof line, "%s: waiting for samples (%llu received)",
+                    topic_name.c_str(), static_cast<unsigned long long>(n));
     } else if (!bandwidth) {
       std::snprintf(line, sizeof line,
                     "%s: rate %.3f Hz  period mean %.3f ms min %.3f ms max %.3f ms stddev %.3f ms  "
                     "window %zu  received %llu lost %llu",
                     topic_name.c_str(), s.rate_hz, s.period_mean_s * 1e3, s.period_min_s * 1e3,
                     s.period_max_s * 1e3, s.period_stddev_s * 1e3, s.samples,
-                    static_cast<unsigned long long>(n), static_cast<unsigned long long>(reader.lost()));
+                    static_cast<unsigned long long>(n),
+                    static_cast<unsigned long long>(reader.lost()));
     } else {
       std::snprintf(line, sizeof line,
                     "%s: %.1f B/s (%.3f MB/s)  per sample mean %.0f B min %.0f B max %.0f B  "
@@ -69,4 +71,4 @@ int run_hz(const CommonOptions& o, const std::string& topic_name, std::size_t wi
   return 0;
 }
 
-}  // namespace bcnav::topic
+}  // namespace bcnav::tools::topic

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <deque>
 
-namespace bcnav::topic {
+namespace bcnav::tools::topic {
 
 struct Summary {
   std::size_t samples = 0;
@@ -70,4 +70,4 @@ class WindowStats {
   std::deque<Arrival> arrivals_;
 };
 
-}  // namespace bcnav::topic
+}  // namespace bcnav::tools::topic

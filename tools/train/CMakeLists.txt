@@ -18,7 +18,6 @@ add_library(bcnav_train STATIC
   train_run.cpp          # the training command
   eval_run.cpp           # the eval command
   command.cpp)           # parse, run, exit codes
-target_include_directories(bcnav_train PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(bcnav_train
   PUBLIC bcnav_nn bcnav_cells bcnav_control bcnav_learn bcnav_analysis bcnav_replay_core nlohmann_json::nlohmann_json
   PRIVATE bcnav_hal_convert bcnav_msgs bcnav_mcap bcnav_report_plot opencv_imgcodecs bcnav_version

@@ -1,8 +1,8 @@
 // bcnav-train as a function: the options parsed, the command run, errors turned into exit codes.
 #include <exception>
 
-#include "train/commands.hpp"
-#include "train/input_error.hpp"
+#include "tools/train/commands.hpp"
+#include "tools/train/input_error.hpp"
 
 namespace bcnav::tools::train {
 

@@ -1,13 +1,13 @@
 // bcnav-train's command line with CLI11 (command_options.hpp).
-#include "train/command_options.hpp"
+#include "tools/train/command_options.hpp"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
 
-#include "cells/cell_kind.hpp"
-#include "nn/convnet/convnet.hpp"
-#include "nn/optimizer.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/nn/convnet/convnet.hpp"
+#include "firmware_like/nn/optimizer.hpp"
 
 namespace bcnav::tools::train {
 
@@ -60,10 +60,10 @@ bool parse_command(int argc, char** argv, CommandOptions& o, int& exit_code, std
   app.add_option("--net", net, "network: conv | paper | small | authors")
       ->check(CLI::IsMember({"conv", "paper", "small", "authors"}))
       ->capture_default_str();
-  CLI::Option* net_input = app.add_option("--net-input", o.model.conv_input,
-                                          "conv: input width = height, pixels")
-                               ->check(CLI::Range(16, 256))
-                               ->capture_default_str();
+  CLI::Option* net_input =
+      app.add_option("--net-input", o.model.conv_input, "conv: input width = height, pixels")
+          ->check(CLI::Range(16, 256))
+          ->capture_default_str();
   app.add_option("--threads", o.model.network.threads, "paper, small, authors: threads")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
@@ -87,7 +87,9 @@ bool parse_command(int argc, char** argv, CommandOptions& o, int& exit_code, std
     app.add_option("--epochs", o.epochs, "passes over the training samples")
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
-    app.add_option("--batch", o.batch, "minibatch size")->check(CLI::Range(1, 256))->capture_default_str();
+    app.add_option("--batch", o.batch, "minibatch size")
+        ->check(CLI::Range(1, 256))
+        ->capture_default_str();
     app.add_option("--lr", opt.learning_rate, "learning rate (the peak, with a schedule)")
         ->check(CLI::Range(1e-7, 1.0))
         ->capture_default_str();
@@ -158,8 +160,9 @@ bool parse_command(int argc, char** argv, CommandOptions& o, int& exit_code, std
   if (o.net != fw::nn::Shape::kConv) {
     for (const std::string& name : conv_only) {
       if (app.count(name) > 0) {
-        return fail(name + " is for --net conv (the paper's networks train with SGD-Nesterov, "
-                           "--lr only)");
+        return fail(name +
+                    " is for --net conv (the paper's networks train with SGD-Nesterov, "
+                    "--lr only)");
       }
     }
     if (net_input->count() > 0) return fail("--net-input is for --net conv");

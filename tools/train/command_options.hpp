@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "learn/augment.hpp"
-#include "nn/model.hpp"
-#include "train/inputs.hpp"
-#include "train/recording_samples.hpp"
+#include "firmware_like/learn/augment.hpp"
+#include "firmware_like/nn/model.hpp"
+#include "tools/train/inputs.hpp"
+#include "tools/train/recording_samples.hpp"
 
 namespace bcnav::tools::train {
 

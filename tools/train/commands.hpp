@@ -7,7 +7,7 @@
 
 #include <cstdio>
 
-#include "train/command_options.hpp"
+#include "tools/train/command_options.hpp"
 
 namespace bcnav::tools::train {
 

@@ -1,5 +1,5 @@
 // Shuffled minibatch epochs over the training samples (epoch_trainer.hpp).
-#include "train/epoch_trainer.hpp"
+#include "tools/train/epoch_trainer.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -28,11 +28,10 @@ EpochTrainer::EpochTrainer(fw::nn::Model& model, const SampleSet& set, std::vect
                                 " outside 1.." + std::to_string(model.batch_capacity()));
   }
   if (model.input_size() != set.frame_bytes() || model.outputs() != set.cells()) {
-    throw std::invalid_argument("EpochTrainer: the network takes " +
-                                std::to_string(model.input_size()) + " bytes and " +
-                                std::to_string(model.outputs()) + " outputs, the samples have " +
-                                std::to_string(set.frame_bytes()) + " and " +
-                                std::to_string(set.cells()));
+    throw std::invalid_argument(
+        "EpochTrainer: the network takes " + std::to_string(model.input_size()) + " bytes and " +
+        std::to_string(model.outputs()) + " outputs, the samples have " +
+        std::to_string(set.frame_bytes()) + " and " + std::to_string(set.cells()));
   }
   batch_rgb_.resize(set.frame_bytes() * static_cast<std::size_t>(batch_));
   batch_target_.resize(static_cast<std::size_t>(set.cells()) * static_cast<std::size_t>(batch_));

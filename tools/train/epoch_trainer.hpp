@@ -9,10 +9,10 @@
 #include <functional>
 #include <vector>
 
-#include "learn/augment.hpp"
-#include "nn/model.hpp"
-#include "nn/rng.hpp"
-#include "train/sample_set.hpp"
+#include "firmware_like/learn/augment.hpp"
+#include "firmware_like/nn/model.hpp"
+#include "firmware_like/nn/rng.hpp"
+#include "tools/train/sample_set.hpp"
 
 namespace bcnav::tools::train {
 

@@ -3,13 +3,13 @@
 #include <cmath>
 #include <map>
 
-#include "cells/cell_kind.hpp"
-#include "nn/convnet/convnet_weights.hpp"
-#include "train/commands.hpp"
-#include "train/evaluation.hpp"
-#include "train/input_error.hpp"
-#include "train/metrics_json.hpp"
-#include "train/run_setup.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/nn/convnet/convnet_weights.hpp"
+#include "tools/train/commands.hpp"
+#include "tools/train/evaluation.hpp"
+#include "tools/train/input_error.hpp"
+#include "tools/train/metrics_json.hpp"
+#include "tools/train/run_setup.hpp"
 
 namespace bcnav::tools::train {
 namespace {
@@ -75,8 +75,9 @@ int run_eval(const CommandOptions& given, std::FILE* out, std::FILE* err) {
                model->describe().c_str(), o.weights.c_str(), o.cells.c_str(), set.size(),
                data.recordings.size());
   std::fprintf(out, "per-cell-mean predictor: the means of %s\n",
-               train_means ? ("the training labels in " + o.means_from).c_str()
-                           : "the evaluated labels themselves (--means-from for the training ones)");
+               train_means
+                   ? ("the training labels in " + o.means_from).c_str()
+                   : "the evaluated labels themselves (--means-from for the training ones)");
   std::fprintf(out, "%-22s %7s %9s %9s %9s %9s %9s %9s %9s\n", "world", "frames", "mse", "front",
                "cell0", "mean-pred", "blk-right", "false-opn", "false-blk");
   json per_world = json::object();
@@ -86,8 +87,9 @@ int run_eval(const CommandOptions& given, std::FILE* out, std::FILE* err) {
     for (std::size_t i = 0; i < set.size(); ++i) {
       if (set.world(i) != static_cast<int>(w)) continue;
       idx.push_back(static_cast<int>(i));
-      const auto p = std::span(predictions).subspan(i * static_cast<std::size_t>(cells),
-                                                    static_cast<std::size_t>(cells));
+      const auto p =
+          std::span(predictions)
+              .subspan(i * static_cast<std::size_t>(cells), static_cast<std::size_t>(cells));
       pred.insert(pred.end(), p.begin(), p.end());
     }
     const PredictionMetrics m = score(set, idx, pred, means, o.cells);

@@ -1,14 +1,15 @@
 // Predictions and the validation measures (evaluation.hpp).
-#include "train/evaluation.hpp"
+#include "tools/train/evaluation.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "analysis/metrics.hpp"
+#include "tools/analysis/metrics.hpp"
 
 namespace bcnav::tools::train {
 
-std::vector<float> predict(fw::nn::Model& model, const SampleSet& set, std::span<const int> indices) {
+std::vector<float> predict(fw::nn::Model& model, const SampleSet& set,
+                           std::span<const int> indices) {
   const auto cells = static_cast<std::size_t>(set.cells());
   if (model.input_size() != set.frame_bytes() || model.outputs() != set.cells()) {
     throw std::invalid_argument("predict: the network takes " + std::to_string(model.input_size()) +
@@ -45,8 +46,8 @@ PredictionMetrics score(const SampleSet& set, std::span<const int> indices,
   const auto cells = static_cast<std::size_t>(set.cells());
   if (predictions.size() != indices.size() * cells || (!means.empty() && means.size() != cells)) {
     throw std::invalid_argument("score: " + std::to_string(predictions.size()) +
-                                " predictions and " + std::to_string(means.size()) +
-                                " means for " + std::to_string(indices.size()) + " samples of " +
+                                " predictions and " + std::to_string(means.size()) + " means for " +
+                                std::to_string(indices.size()) + " samples of " +
                                 std::to_string(cells) + " cells");
   }
   PredictionMetrics m;

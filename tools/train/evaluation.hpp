@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "analysis/blocked_ahead.hpp"
-#include "nn/model.hpp"
-#include "train/sample_set.hpp"
+#include "firmware_like/nn/model.hpp"
+#include "tools/analysis/blocked_ahead.hpp"
+#include "tools/train/sample_set.hpp"
 
 namespace bcnav::tools::train {
 
@@ -31,7 +31,8 @@ struct PredictionMetrics {
 
 // The network's float outputs for samples `indices` of `set`: indices.size() x set.cells().
 // Throws std::invalid_argument when the network's input or output size differs from the set's.
-std::vector<float> predict(fw::nn::Model& model, const SampleSet& set, std::span<const int> indices);
+std::vector<float> predict(fw::nn::Model& model, const SampleSet& set,
+                           std::span<const int> indices);
 
 // The mean label of each cell over `indices` (set.cells() values; NaN with no samples).
 std::vector<float> label_means(const SampleSet& set, std::span<const int> indices);

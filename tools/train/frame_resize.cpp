@@ -1,5 +1,5 @@
 // Area averaging of RGB8 frames to the network input (frame_resize.hpp).
-#include "train/frame_resize.hpp"
+#include "tools/train/frame_resize.hpp"
 
 #include <stdexcept>
 
@@ -20,9 +20,8 @@ std::string check_area_resize(const Rgb8View& in, int side) {
            " bytes (" + std::to_string(needed) + " needed)";
   }
   if (in.width < side || in.height < side || in.width % side != 0 || in.height % side != 0) {
-    return "a " + size + " frame cannot be area-averaged to the network's " +
-           std::to_string(side) + "x" + std::to_string(side) +
-           " input (width and height must be whole multiples of it)";
+    return "a " + size + " frame cannot be area-averaged to the network's " + std::to_string(side) +
+           "x" + std::to_string(side) + " input (width and height must be whole multiples of it)";
   }
   return {};
 }

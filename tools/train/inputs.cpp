@@ -1,13 +1,13 @@
 // INPUT paths -> recordings with worlds, through experiment manifests (inputs.hpp).
-#include "train/inputs.hpp"
+#include "tools/train/inputs.hpp"
 
 #include <algorithm>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
 
-#include "analysis/manifest.hpp"
-#include "train/input_error.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/train/input_error.hpp"
 
 namespace bcnav::tools::train {
 namespace {
@@ -35,8 +35,9 @@ void add_folder(const std::string& dir, const InputOptions& options,
                 std::vector<RecordingInput>& out, std::vector<std::string>& notes) {
   const std::string manifest_path = (fs::path(dir) / "experiment.json").string();
   if (!fs::exists(manifest_path)) {
-    throw InputError(dir + ": a folder without experiment.json (give an experiment folder or an "
-                           "MCAP recording)");
+    throw InputError(dir +
+                     ": a folder without experiment.json (give an experiment folder or an "
+                     "MCAP recording)");
   }
   analysis::Manifest manifest;
   try {
@@ -113,8 +114,9 @@ std::vector<RecordingInput> resolve_inputs(const std::vector<std::string>& input
         used = true;
       }
     }
-    if (!used) throw InputError("--world-of " + file + "=" + world + ": " + file +
-                                " is not one of the input recordings");
+    if (!used)
+      throw InputError("--world-of " + file + "=" + world + ": " + file +
+                       " is not one of the input recordings");
   }
   return out;
 }

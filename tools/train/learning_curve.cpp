@@ -1,13 +1,13 @@
 // curve.png, drawn with bcnav-report's plotting module (learning_curve.hpp).
-#include "train/learning_curve.hpp"
+#include "tools/train/learning_curve.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
-#include "report/plot/axes.hpp"
-#include "report/plot/canvas.hpp"
+#include "tools/report/plot/axes.hpp"
+#include "tools/report/plot/canvas.hpp"
 
 namespace bcnav::tools::train {
 
@@ -33,7 +33,8 @@ void write_learning_curve(const std::string& path, const std::vector<CurvePoint>
   ax.line(xs, train, plot::kBlue, 2);
   ax.points(xs, train, plot::kBlue, 3);
   legend.push_back({"training loss (mean batch MSE before each update)", plot::kBlue});
-  const bool have_val = std::any_of(val.begin(), val.end(), [](double v) { return std::isfinite(v); });
+  const bool have_val =
+      std::any_of(val.begin(), val.end(), [](double v) { return std::isfinite(v); });
   if (have_val) {
     ax.line(xs, val, plot::kOrange, 2);
     ax.points(xs, val, plot::kOrange, 3);
@@ -41,8 +42,8 @@ void write_learning_curve(const std::string& path, const std::vector<CurvePoint>
   }
   if (std::isfinite(baseline_front_mse)) {
     ax.hline(baseline_front_mse, plot::kGrey);
-    legend.push_back({"per-cell-mean predictor (training means), validation front-cell MSE",
-                      plot::kGrey});
+    legend.push_back(
+        {"per-cell-mean predictor (training means), validation front-cell MSE", plot::kGrey});
   }
   ax.frame();
   ax.xlabel("epoch");

@@ -2,7 +2,7 @@
 // recordings (`bcnav-train eval`). Everything is in the bcnav_train library (commands.hpp).
 #include <cstdio>
 
-#include "train/commands.hpp"
+#include "tools/train/commands.hpp"
 
 int main(int argc, char** argv) {
   return bcnav::tools::train::train_main(argc, argv, stdout, stderr);

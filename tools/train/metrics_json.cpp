@@ -1,18 +1,20 @@
 // summary.json / eval --json pieces and the training-means reader (metrics_json.hpp).
-#include "train/metrics_json.hpp"
+#include "tools/train/metrics_json.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
-#include "train/input_error.hpp"
+#include "tools/train/input_error.hpp"
 
 namespace bcnav::tools::train {
 
 using nlohmann::json;
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json number_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
 json to_json(const PredictionMetrics& m) {
   json j;

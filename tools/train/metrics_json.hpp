@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "train/evaluation.hpp"
-#include "train/recording_samples.hpp"
+#include "tools/train/evaluation.hpp"
+#include "tools/train/recording_samples.hpp"
 
 namespace bcnav::tools::train {
 

@@ -1,5 +1,5 @@
 // The stderr progress line (progress_bar.hpp).
-#include "train/progress_bar.hpp"
+#include "tools/train/progress_bar.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -49,7 +49,8 @@ void ProgressBar::update(int epoch, int update, double running_loss) {
   const double done = static_cast<double>(epoch - 1) * updates_ + (update + 1);
   const double total = static_cast<double>(epochs_) * updates_;
   const double eta = done > 0 ? elapsed / done * (total - done) : NAN;
-  std::fprintf(out_, "\r%s\x1b[K", line(epoch, epochs_, update + 1, updates_, running_loss, eta).c_str());
+  std::fprintf(out_, "\r%s\x1b[K",
+               line(epoch, epochs_, update + 1, updates_, running_loss, eta).c_str());
   std::fflush(out_);
 }
 

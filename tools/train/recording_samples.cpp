@@ -1,7 +1,7 @@
 // One recording read once: scans, poses, camera frames and recorded targets collected by
 // stamp, then each frame paired with the newest scan and pose at or before it and labelled
 // (recording_samples.hpp).
-#include "train/recording_samples.hpp"
+#include "tools/train/recording_samples.hpp"
 
 #include <algorithm>
 #include <array>
@@ -15,13 +15,13 @@
 #include "bcnav_msgs/CameraFramePubSubTypes.h"
 #include "bcnav_msgs/LaserScanPubSubTypes.h"
 #include "bcnav_msgs/Pose2DPubSubTypes.h"
-#include "cells/cell_kind.hpp"
-#include "control/input_monitor.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/control/input_monitor.hpp"
 #include "hal/dds/convert.hpp"
 #include "hal/replay/cdr_decode.hpp"
 #include "hal/replay/mcap_source.hpp"
-#include "train/frame_resize.hpp"
-#include "train/input_error.hpp"
+#include "tools/train/frame_resize.hpp"
+#include "tools/train/input_error.hpp"
 
 namespace bcnav::tools::train {
 namespace {
@@ -73,13 +73,13 @@ std::string topic_list(const std::set<std::string>& topics) {
 
 }  // namespace
 
-RecordingStats add_recording_samples(replay::MessageSource& source, const std::string& world,
+RecordingStats add_recording_samples(hal::replay::MessageSource& source, const std::string& world,
                                      const SampleOptions& options, SampleSet& set) {
   const std::string& name = source.name();
   const int cells = fw::cells::cell_count(options.labels.kind);
   if (cells != set.cells()) {
-    throw InputError("labels " + std::string(fw::cells::to_string(options.labels.kind)) +
-                     " have " + std::to_string(cells) + " cells but the network has " +
+    throw InputError("labels " + std::string(fw::cells::to_string(options.labels.kind)) + " have " +
+                     std::to_string(cells) + " cells but the network has " +
                      std::to_string(set.cells()) + " outputs");
   }
   RecordingStats stats;
@@ -101,7 +101,7 @@ RecordingStats add_recording_samples(replay::MessageSource& source, const std::s
   msg::Pose2DPubSubType pose_type;
   msg::CameraFramePubSubType camera_type;
   msg::ActivationsPubSubType act_type;
-  auto scan_msg = std::make_unique<msg::LaserScan>();    // 5.8 KB
+  auto scan_msg = std::make_unique<msg::LaserScan>();  // 5.8 KB
   auto scan_hal = std::make_unique<hal::ScanData>();
   auto camera_msg = std::make_unique<msg::CameraFrame>();  // 192 KiB: not on the stack
   msg::Pose2D pose_msg;
@@ -120,11 +120,11 @@ RecordingStats add_recording_samples(replay::MessageSource& source, const std::s
   };
 
   try {
-    source.read([&](const replay::RecordedMessage& m) {
+    source.read([&](const hal::replay::RecordedMessage& m) {
       topics.emplace(m.topic);
       try {
         if (m.topic == "bcnav/scan") {
-          replay::decode_cdr(scan_type, name, m, *scan_msg);
+          hal::replay::decode_cdr(scan_type, name, m, *scan_msg);
           hal::dds::to_hal(*scan_msg, *scan_hal);  // as the controller's DDS board does
           const fw::cells::ScanView view = fw::cells::view_of(*scan_hal);
           StoredScan s;
@@ -139,19 +139,19 @@ RecordingStats add_recording_samples(replay::MessageSource& source, const std::s
           ranges.insert(ranges.end(), view.ranges.begin(), view.ranges.end());
           scans.push_back(s);
         } else if (m.topic == "bcnav/pose") {
-          replay::decode_cdr(pose_type, name, m, pose_msg);
+          hal::replay::decode_cdr(pose_type, name, m, pose_msg);
           hal::dds::to_hal(pose_msg, pose_hal);
           monitor.check_pose(pose_hal, true, pose_hal.stamp_ns);
           poses.push_back({pose_hal.stamp_ns, pose_hal.x_m, pose_hal.y_m, pose_hal.yaw_rad,
                            monitor.fault(fw::control::Input::kPose) == fw::control::Fault::kNone});
         } else if (m.topic == "bcnav/activations") {
-          replay::decode_cdr(act_type, name, m, act_msg);
+          hal::replay::decode_cdr(act_type, name, m, act_msg);
           if (act_msg.cells() == wire_cells && act_msg.count() == cells) {
             RecordedTarget& t = recorded[act_msg.header().stamp_ns()];
             std::copy_n(act_msg.target().begin(), cells, t.target.begin());
           }
         } else if (m.topic == "bcnav/camera") {
-          replay::decode_cdr(camera_type, name, m, *camera_msg);
+          hal::replay::decode_cdr(camera_type, name, m, *camera_msg);
           const msg::CameraFrame& f = *camera_msg;
           const std::int64_t stamp = f.header().stamp_ns();
           auto where = [&] {
@@ -183,16 +183,16 @@ RecordingStats add_recording_samples(replay::MessageSource& source, const std::s
           area_resize(view, side, std::span(pixels).subspan(slot * frame_bytes, frame_bytes));
           frames.push_back({stamp, slot});
         }
-      } catch (const replay::ReplayError& e) {
+      } catch (const hal::replay::ReplayError& e) {
         on_damage(e.what());  // an undecodable message; its text names file, topic and index
       }
       return true;
     });
-    for (const replay::SourceDamage& d : source.damage()) {
+    for (const hal::replay::SourceDamage& d : source.damage()) {
       on_damage("recording " + name + ": damaged at byte offset " + std::to_string(d.offset) +
                 ": " + d.what);
     }
-  } catch (const replay::ReplayError& e) {
+  } catch (const hal::replay::ReplayError& e) {
     throw InputError(e.what());
   }
 
@@ -202,8 +202,7 @@ RecordingStats add_recording_samples(replay::MessageSource& source, const std::s
                                                                       : nullptr;
   if (missing != nullptr) {
     throw InputError("recording " + name + " has no " + missing +
-                     " messages, which the labels need (topics in it: " + topic_list(topics) +
-                     ")");
+                     " messages, which the labels need (topics in it: " + topic_list(topics) + ")");
   }
 
   sort_by_stamp(scans);
@@ -211,8 +210,9 @@ RecordingStats add_recording_samples(replay::MessageSource& source, const std::s
   sort_by_stamp(frames);
   const auto max_age_ns = static_cast<std::int64_t>(std::llround(options.max_age_s * 1e9));
   const std::int64_t period_ns =
-      options.frame_rate_hz > 0 ? static_cast<std::int64_t>(std::llround(1e9 / options.frame_rate_hz))
-                                : 0;
+      options.frame_rate_hz > 0
+          ? static_cast<std::int64_t>(std::llround(1e9 / options.frame_rate_hz))
+          : 0;
   const int world_index = set.world_index(world);
   std::array<float, fw::cells::kMaxCellCount> labels{};
   const auto label_span = std::span(labels.data(), static_cast<std::size_t>(cells));
@@ -273,10 +273,10 @@ RecordingStats add_recording_samples(const std::string& path, const std::string&
   if (std::filesystem::is_directory(path)) {
     throw InputError("recording " + path + ": is a folder without experiment.json");
   }
-  std::unique_ptr<replay::McapSource> source;
+  std::unique_ptr<hal::replay::McapSource> source;
   try {
-    source = std::make_unique<replay::McapSource>(path);
-  } catch (const replay::ReplayError& e) {
+    source = std::make_unique<hal::replay::McapSource>(path);
+  } catch (const hal::replay::ReplayError& e) {
     throw InputError(e.what());
   }
   return add_recording_samples(*source, world, options, set);

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "cells/labels.hpp"
+#include "firmware_like/cells/labels.hpp"
 #include "hal/replay/message_source.hpp"
-#include "train/sample_set.hpp"
+#include "tools/train/sample_set.hpp"
 
 namespace bcnav::tools::train {
 
@@ -32,8 +32,8 @@ struct SampleOptions {
 struct RecordingStats {
   std::string path;
   std::string world;
-  int camera_frames = 0;  // decoded camera messages (duplicated stamps counted once)
-  int samples = 0;        // added to the set
+  int camera_frames = 0;          // decoded camera messages (duplicated stamps counted once)
+  int samples = 0;                // added to the set
   int skipped_rate = 0;           // thinned by frame_rate_hz
   int skipped_no_input = 0;       // no scan or pose at or before the frame
   int skipped_stale = 0;          // the newest scan or pose older than max_age_s
@@ -55,7 +55,7 @@ struct RecordingStats {
 // damage (unless allowed), no bcnav/camera, bcnav/scan or bcnav/pose messages, a camera frame
 // that is not RGB8 or cannot be area-averaged to the input size, a cell count that does not
 // match the label kind.
-RecordingStats add_recording_samples(replay::MessageSource& source, const std::string& world,
+RecordingStats add_recording_samples(hal::replay::MessageSource& source, const std::string& world,
                                      const SampleOptions& options, SampleSet& set);
 // The same for an MCAP file.
 RecordingStats add_recording_samples(const std::string& path, const std::string& world,

@@ -1,10 +1,10 @@
 // Samples and network for a run, shared by train and eval (run_setup.hpp).
-#include "train/run_setup.hpp"
+#include "tools/train/run_setup.hpp"
 
-#include "cells/cell_kind.hpp"
-#include "nn/arch.hpp"
-#include "nn/optimizer.hpp"
-#include "train/input_error.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/nn/arch.hpp"
+#include "firmware_like/nn/optimizer.hpp"
+#include "tools/train/input_error.hpp"
 
 namespace bcnav::tools::train {
 
@@ -35,16 +35,17 @@ LoadedSamples load_samples(const CommandOptions& o, int side, std::FILE* log) {
     if (log != nullptr) {
       std::fprintf(log, "bcnav-train: %s (%s): %d samples of %d frames", in.path.c_str(),
                    in.world.c_str(), s.samples, s.camera_frames);
-      const int skipped = s.skipped_rate + s.skipped_no_input + s.skipped_stale +
-                          s.skipped_invalid_label;
+      const int skipped =
+          s.skipped_rate + s.skipped_no_input + s.skipped_stale + s.skipped_invalid_label;
       if (skipped > 0) {
-        std::fprintf(log, " (left out: %d by --frame-rate, %d without scan or pose before them, "
-                          "%d with a stale scan or pose, %d with an invalid scan)",
+        std::fprintf(log,
+                     " (left out: %d by --frame-rate, %d without scan or pose before them, "
+                     "%d with a stale scan or pose, %d with an invalid scan)",
                      s.skipped_rate, s.skipped_no_input, s.skipped_stale, s.skipped_invalid_label);
       }
       if (s.resized) {
-        std::fprintf(log, "; %dx%d frames area-averaged to %dx%d", s.source_width,
-                     s.source_height, side, side);
+        std::fprintf(log, "; %dx%d frames area-averaged to %dx%d", s.source_width, s.source_height,
+                     side, side);
       }
       std::fprintf(log, "\n");
       if (s.recorded_targets_differing > 0) {

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "nn/model.hpp"
-#include "train/command_options.hpp"
-#include "train/inputs.hpp"
-#include "train/recording_samples.hpp"
-#include "train/sample_set.hpp"
+#include "firmware_like/nn/model.hpp"
+#include "tools/train/command_options.hpp"
+#include "tools/train/inputs.hpp"
+#include "tools/train/recording_samples.hpp"
+#include "tools/train/sample_set.hpp"
 
 namespace bcnav::tools::train {
 

@@ -1,5 +1,5 @@
 // The packed sample store of bcnav-train (sample_set.hpp).
-#include "train/sample_set.hpp"
+#include "tools/train/sample_set.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -10,17 +10,17 @@
 #include <limits>
 
 #include "bcnav_version.hpp"
-#include "cells/cell_kind.hpp"
-#include "nn/optimizer.hpp"
-#include "train/commands.hpp"
-#include "train/epoch_trainer.hpp"
-#include "train/evaluation.hpp"
-#include "train/input_error.hpp"
-#include "train/learning_curve.hpp"
-#include "train/metrics_json.hpp"
-#include "train/progress_bar.hpp"
-#include "train/run_setup.hpp"
-#include "train/world_split.hpp"
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/nn/optimizer.hpp"
+#include "tools/train/commands.hpp"
+#include "tools/train/epoch_trainer.hpp"
+#include "tools/train/evaluation.hpp"
+#include "tools/train/input_error.hpp"
+#include "tools/train/learning_curve.hpp"
+#include "tools/train/metrics_json.hpp"
+#include "tools/train/progress_bar.hpp"
+#include "tools/train/run_setup.hpp"
+#include "tools/train/world_split.hpp"
 
 namespace bcnav::tools::train {
 namespace {
@@ -34,7 +34,9 @@ std::string fixed(double v, int decimals) {
   return buf;
 }
 
-std::string percent(double v) { return std::isfinite(v) ? fixed(100.0 * v, 1) + "%" : "-"; }
+std::string percent(double v) {
+  return std::isfinite(v) ? fixed(100.0 * v, 1) + "%" : "-";
+}
 
 json options_json(const CommandOptions& o, int side) {
   const fw::nn::OptimizerConfig& opt = o.model.conv.optimizer;
@@ -122,26 +124,29 @@ int run_train(const CommandOptions& given, std::FILE* out, std::FILE* err) {
   std::vector<float> last_predictions;
   for (int epoch = 1; epoch <= o.epochs; ++epoch) {
     const auto t0 = std::chrono::steady_clock::now();
-    const double loss = trainer.run_epoch(
-        [&](int update, double running) { bar.update(epoch, update, running); });
+    const double loss =
+        trainer.run_epoch([&](int update, double running) { bar.update(epoch, update, running); });
     bar.clear();
-    const double train_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double train_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     PredictionMetrics m;
     if (have_val) {
       last_predictions = predict(*model, set, split.val);
       m = score(set, split.val, last_predictions, means, o.cells);
     }
     last = m;
-    const std::uint64_t step = static_cast<std::uint64_t>(epoch) * static_cast<std::uint64_t>(updates);
+    const std::uint64_t step =
+        static_cast<std::uint64_t>(epoch) * static_cast<std::uint64_t>(updates);
     const double lr = o.net == fw::nn::Shape::kConv ? fw::nn::learning_rate(opt, step)
-                                                     : static_cast<double>(opt.learning_rate);
+                                                    : static_cast<double>(opt.learning_rate);
     const bool improved = have_val && std::isfinite(m.front_mse) && m.front_mse < best;
     if (improved) {
       best = m.front_mse;
       best_epoch = epoch;
       save_weights(*model, dir + "best.bcnw");
     }
-    const double epoch_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double epoch_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(out,
                  "epoch %d/%d  train %s  val mse %s front %s cell0 %s mean-pred %s "
                  "blocked-right %s  lr %.3g  %.1f s%s\n",
@@ -167,15 +172,17 @@ int run_train(const CommandOptions& given, std::FILE* out, std::FILE* err) {
   for (std::size_t w = 0; w < set.worlds().size(); ++w) {
     const bool held = std::find(split.val_worlds.begin(), split.val_worlds.end(),
                                 set.worlds()[w]) != split.val_worlds.end();
-    json jw = {{"world", set.worlds()[w]}, {"samples", counts[w]}, {"split", held ? "val" : "train"}};
+    json jw = {
+        {"world", set.worlds()[w]}, {"samples", counts[w]}, {"split", held ? "val" : "train"}};
     if (held) {
       std::vector<int> idx;
       std::vector<float> pred;
       for (std::size_t k = 0; k < split.val.size(); ++k) {
         if (set.world(static_cast<std::size_t>(split.val[k])) != static_cast<int>(w)) continue;
         idx.push_back(split.val[k]);
-        const auto p = std::span(last_predictions).subspan(k * static_cast<std::size_t>(cells),
-                                                           static_cast<std::size_t>(cells));
+        const auto p =
+            std::span(last_predictions)
+                .subspan(k * static_cast<std::size_t>(cells), static_cast<std::size_t>(cells));
         pred.insert(pred.end(), p.begin(), p.end());
       }
       jw["final_val"] = to_json(score(set, idx, pred, means, o.cells));
@@ -200,7 +207,8 @@ int run_train(const CommandOptions& given, std::FILE* out, std::FILE* err) {
       {"network", model->describe()},
       {"updates_per_epoch", updates},
       {"total_updates", model->train_steps()},
-      {"samples", {{"total", set.size()}, {"train", split.train.size()}, {"val", split.val.size()}}},
+      {"samples",
+       {{"total", set.size()}, {"train", split.train.size()}, {"val", split.val.size()}}},
       {"worlds", worlds},
       {"val_worlds", split.val_worlds},
       {"recordings", recordings},
@@ -210,7 +218,8 @@ int run_train(const CommandOptions& given, std::FILE* out, std::FILE* err) {
        {{"epoch", have_val ? json(best_epoch) : json(nullptr)},
         {"val_front_mse", have_val ? number_or_null(best) : json(nullptr)},
         {"weights", "best.bcnw"},
-        {"chosen_by", have_val ? "lowest validation front-cell MSE" : "no validation: the last epoch"}}},
+        {"chosen_by",
+         have_val ? "lowest validation front-cell MSE" : "no validation: the last epoch"}}},
       {"final",
        {{"epoch", o.epochs},
         {"train_loss", epochs.back()["train_loss"]},
@@ -230,8 +239,9 @@ int run_train(const CommandOptions& given, std::FILE* out, std::FILE* err) {
   write_learning_curve(dir + "curve.png", curve, baseline_front,
                        "bcnav-train: " + model->describe() + ", " + o.cells + ", validation " +
                            (have_val ? val_names : std::string("none")));
-  std::fprintf(err, "bcnav-train: wrote %sweights.bcnw, %sbest.bcnw (epoch %d), %ssummary.json, "
-                    "%scurve.png in %.1f s\n",
+  std::fprintf(err,
+               "bcnav-train: wrote %sweights.bcnw, %sbest.bcnw (epoch %d), %ssummary.json, "
+               "%scurve.png in %.1f s\n",
                dir.c_str(), dir.c_str(), have_val ? best_epoch : o.epochs, dir.c_str(), dir.c_str(),
                total_s);
   return 0;

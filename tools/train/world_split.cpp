@@ -1,11 +1,11 @@
 // The by-world validation split (world_split.hpp).
-#include "train/world_split.hpp"
+#include "tools/train/world_split.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "nn/rng.hpp"
-#include "train/input_error.hpp"
+#include "firmware_like/nn/rng.hpp"
+#include "tools/train/input_error.hpp"
 
 namespace bcnav::tools::train {
 

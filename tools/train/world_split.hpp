@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "train/sample_set.hpp"
+#include "tools/train/sample_set.hpp"
 
 namespace bcnav::tools::train {
 

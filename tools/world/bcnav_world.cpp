@@ -19,11 +19,11 @@
 #include <string>
 #include <vector>
 
-#include "sensors/camera.hpp"
-#include "world/generated_world_files.hpp"
-#include "world/outline.hpp"
-#include "world/top_down_map.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/sensors/camera.hpp"
+#include "sim_backend/world/generated_world_files.hpp"
+#include "sim_backend/world/outline.hpp"
+#include "sim_backend/world/top_down_map.hpp"
+#include "sim_backend/world/world_loader.hpp"
 
 namespace {
 

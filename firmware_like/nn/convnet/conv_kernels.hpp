@@ -8,7 +8,7 @@
 // (2 oy - 1 + ky, 2 ox - 1 + kx). No kernel allocates or keeps state.
 #pragma once
 
-#include "nn/cpu_features.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
 
 namespace bcnav::fw::nn {
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cstddef>
 
-#include "nn/convnet/conv_kernels.hpp"
+#include "firmware_like/nn/convnet/conv_kernels.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
@@ -31,7 +31,7 @@ constexpr int kBwRows = 6, kBwVectors = 2;
 constexpr int kSmallPixels = 4;  // 4 or 16 pixels: L4 and L5 of conv_arch
 constexpr int kBw3Vectors = 4;
 
-#include "nn/convnet/conv_kernels_impl.inl"
+#include "firmware_like/nn/convnet/conv_kernels_impl.inl"
 
 }  // namespace
 

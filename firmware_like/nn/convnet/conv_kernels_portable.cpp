@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstring>
 
-#include "nn/convnet/conv_kernels.hpp"
+#include "firmware_like/nn/convnet/conv_kernels.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
@@ -35,7 +35,7 @@ constexpr int kBwRows = 3, kBwVectors = 4;
 constexpr int kSmallPixels = 2;  // 4 or 16 pixels (L4 and L5 of conv_arch): 2 x 16 channels
 constexpr int kBw3Vectors = 4;
 
-#include "nn/convnet/conv_kernels_impl.inl"
+#include "firmware_like/nn/convnet/conv_kernels_impl.inl"
 
 }  // namespace
 
@@ -44,7 +44,7 @@ const ConvKernels& conv_kernels_portable() {
   return k;
 }
 
-#if !BCNAV_NN_CONVNET_AVX2
+#if !BCNAV_NN_X86
 const ConvKernels& conv_kernels_avx2() {
   return conv_kernels_portable();
 }

@@ -2,7 +2,7 @@
 // against (tests/unit/nn/convnet). Written to be obviously right, not fast.
 #include <vector>
 
-#include "nn/convnet/conv_kernels.hpp"
+#include "firmware_like/nn/convnet/conv_kernels.hpp"
 
 namespace bcnav::fw::nn {
 
@@ -88,7 +88,8 @@ void transpose_weights(const ConvS2Geom& g, const float* w, float* w_t) {
     const float* src = w + std::size_t(k) * g.in_c * g.out_c;
     float* dst = w_t + std::size_t(k) * g.in_c * g.out_c;
     for (int ci = 0; ci < g.in_c; ++ci) {
-      for (int co = 0; co < g.out_c; ++co) dst[std::size_t(co) * g.in_c + ci] = src[std::size_t(ci) * g.out_c + co];
+      for (int co = 0; co < g.out_c; ++co)
+        dst[std::size_t(co) * g.in_c + ci] = src[std::size_t(ci) * g.out_c + co];
     }
   }
 }

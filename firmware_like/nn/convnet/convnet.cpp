@@ -1,15 +1,15 @@
-#include "nn/convnet/convnet.hpp"
+#include "firmware_like/nn/convnet/convnet.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
-#include "nn/arena.hpp"
-#include "nn/convnet/conv_kernels.hpp"
-#include "nn/convnet/convnet_int8.hpp"
-#include "nn/convnet/convnet_weights.hpp"
-#include "nn/rng.hpp"
+#include "firmware_like/nn/arena.hpp"
+#include "firmware_like/nn/convnet/conv_kernels.hpp"
+#include "firmware_like/nn/convnet/convnet_int8.hpp"
+#include "firmware_like/nn/convnet/convnet_weights.hpp"
+#include "firmware_like/nn/rng.hpp"
 
 namespace bcnav::fw::nn {
 
@@ -65,8 +65,8 @@ void dense_backward(int n, int in_n, int out_n, const float* in, const float* w,
         for (int l = 0; l < kLanes; ++l) part[l] += row[j0 + l] * g[j0 + l];
       }
       static_assert(kLanes == 8);
-      float s = ((part[0] + part[1]) + (part[2] + part[3])) +
-                ((part[4] + part[5]) + (part[6] + part[7]));
+      float s =
+          ((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]));
       for (int j = full; j < out_n; ++j) s += row[j] * g[j];
       d_in[std::size_t(b) * in_n + i] = s;
     }
@@ -147,7 +147,7 @@ struct ConvNet::Storage {
   Isa isa;
   const ConvKernels& k;
   std::array<ConvS2Geom, kMaxConvLayers> geom{};
-  std::size_t max_act = 0;  // floats of the largest layer output, one sample
+  std::size_t max_act = 0;   // floats of the largest layer output, one sample
   std::size_t bn_total = 0;  // channels over all layers
   std::array<std::size_t, kMaxConvLayers> bn_at{};
   Arena arena;
@@ -156,14 +156,14 @@ struct ConvNet::Storage {
   float* grad;
   float* m;
   float* v;
-  float* avg;  // averaged weights (== params while averaging is off)
+  float* avg;       // averaged weights (== params while averaging is off)
   float* run_mean;  // running normalization statistics of the trained weights, bn_total each
   float* run_var;
   float* avg_mean;  // and of the averaged weights (measured on the same batches)
   float* avg_var;
-  float* x;  // batch x input (normalized)
+  float* x;                                       // batch x input (normalized)
   std::array<float*, kMaxConvLayers> z{}, act{};  // batch x layer output: conv, after BN+ReLU
-  float* batch_mean;  // bn_total: this batch's statistics
+  float* batch_mean;                              // bn_total: this batch's statistics
   float* batch_invstd;
   float* head_pre;  // batch x head
   float* head_act;
@@ -172,7 +172,7 @@ struct ConvNet::Storage {
   float* d_head;
   float* d_act;  // batch x max_act
   float* d_z;
-  float* w_t;  // the largest conv's transposed weights
+  float* w_t;       // the largest conv's transposed weights
   float* bn_scale;  // inference: per channel gamma / sqrt(var + eps), and shift
   float* bn_shift;
   ConvNetInt8 int8;
@@ -207,7 +207,8 @@ struct ConvNet::Storage {
 
   static std::size_t largest_act(const ConvNetArch& a) {
     std::size_t m = a.input_size();
-    for (int l = 0; l < a.layers; ++l) m = std::max(m, std::size_t(a.map(l)) * a.map(l) * a.channels[l]);
+    for (int l = 0; l < a.layers; ++l)
+      m = std::max(m, std::size_t(a.map(l)) * a.map(l) * a.channels[l]);
     return m;
   }
   static std::size_t channels_total(const ConvNetArch& a) {
@@ -216,7 +217,8 @@ struct ConvNet::Storage {
     return n;
   }
   static const ConvNetArch& checked(const ConvNetArch& a, const ConvNetOptions& o) {
-    if (const std::string e = check(a); !e.empty()) throw std::invalid_argument("nn::ConvNet: " + e);
+    if (const std::string e = check(a); !e.empty())
+      throw std::invalid_argument("nn::ConvNet: " + e);
     if (const std::string e = check(o.optimizer); !e.empty()) {
       throw std::invalid_argument("nn::ConvNet: " + e);
     }
@@ -286,14 +288,16 @@ struct ConvNet::Storage {
     std::fill(params, params + L.total, 0.0f);
     auto uniform = [&](const ConvNetLayout::Tensor& t, double fan_in, double fan_out, bool he) {
       const double limit = he ? std::sqrt(6.0 / fan_in) : std::sqrt(6.0 / (fan_in + fan_out));
-      for (std::size_t i = 0; i < t.n; ++i) params[t.at + i] = rng.uniform(static_cast<float>(limit));
+      for (std::size_t i = 0; i < t.n; ++i)
+        params[t.at + i] = rng.uniform(static_cast<float>(limit));
     };
     for (int l = 0; l < a.layers; ++l) {
       uniform(L.conv_w[l], 9.0 * a.in_c(l), 9.0 * a.channels[l], true);
       std::fill_n(params + L.bn_gamma[l].at, L.bn_gamma[l].n, 1.0f);
     }
     if (a.head > 0) uniform(L.head_w, double(a.flat()), double(a.head), true);
-    uniform(L.out_w, double(a.head > 0 ? a.head : static_cast<int>(a.flat())), double(a.out), false);
+    uniform(L.out_w, double(a.head > 0 ? a.head : static_cast<int>(a.flat())), double(a.out),
+            false);
     std::copy(params, params + L.total, avg);
     std::fill(grad, grad + L.total, 0.0f);
     std::fill(m, m + L.total, 0.0f);
@@ -312,17 +316,19 @@ struct ConvNet::Storage {
 
   void check_sizes(std::size_t bytes, int n, std::size_t targets) const {
     if (n < 1 || n > o.batch) {
-      throw std::invalid_argument("nn::ConvNet: batch of " + std::to_string(n) + ", the network takes 1 to " +
-                                  std::to_string(o.batch));
+      throw std::invalid_argument("nn::ConvNet: batch of " + std::to_string(n) +
+                                  ", the network takes 1 to " + std::to_string(o.batch));
     }
     if (bytes != a.input_size() * static_cast<std::size_t>(n)) {
-      throw std::invalid_argument("nn::ConvNet: " + std::to_string(n) + " images have " + std::to_string(bytes) +
-                                  " bytes, the network takes " + std::to_string(a.input_size()) + " each (" +
+      throw std::invalid_argument("nn::ConvNet: " + std::to_string(n) + " images have " +
+                                  std::to_string(bytes) + " bytes, the network takes " +
+                                  std::to_string(a.input_size()) + " each (" +
                                   std::to_string(a.in) + "x" + std::to_string(a.in) + " RGB8)");
     }
     if (targets != static_cast<std::size_t>(a.out) * static_cast<std::size_t>(n) && targets != 0) {
-      throw std::invalid_argument("nn::ConvNet: " + std::to_string(targets) + " target values for " +
-                                  std::to_string(n) + " samples of " + std::to_string(a.out) + " outputs");
+      throw std::invalid_argument("nn::ConvNet: " + std::to_string(targets) +
+                                  " target values for " + std::to_string(n) + " samples of " +
+                                  std::to_string(a.out) + " outputs");
     }
   }
 
@@ -398,7 +404,8 @@ struct ConvNet::Storage {
     int top_n = F;
     if (a.head > 0) {
       dense_forward(n, F, a.head, flat, w + L.head_w.at, w + L.head_b.at, head_pre);
-      for (std::size_t i = 0; i < std::size_t(n) * a.head; ++i) head_act[i] = std::max(0.0f, head_pre[i]);
+      for (std::size_t i = 0; i < std::size_t(n) * a.head; ++i)
+        head_act[i] = std::max(0.0f, head_pre[i]);
       top = head_act;
       top_n = a.head;
     }
@@ -412,8 +419,7 @@ struct ConvNet::Storage {
       const float* p = act[l];
       act_max[slot][l] = *std::max_element(p, p + act_size(l));
     }
-    act_max[slot][a.layers] =
-        a.head > 0 ? *std::max_element(head_act, head_act + a.head) : 0.0f;
+    act_max[slot][a.layers] = a.head > 0 ? *std::max_element(head_act, head_act + a.head) : 0.0f;
     ++calibration_frames;
   }
 
@@ -568,14 +574,16 @@ void ConvNet::forward_int8(std::span<const std::uint8_t> rgb, std::span<float> o
   s_->int8.forward(rgb, out);
 }
 
-float ConvNet::train_batch(std::span<const std::uint8_t> rgb, std::span<const float> target, int n) {
+float ConvNet::train_batch(std::span<const std::uint8_t> rgb, std::span<const float> target,
+                           int n) {
   return s_->train_batch(rgb, target, n);
 }
 
 void ConvNet::refresh_int8() {
   Storage& s = *s_;
   if (s.calibration_frames == 0) {
-    throw std::logic_error("nn::ConvNet::refresh_int8: no activation ranges yet (run forward first)");
+    throw std::logic_error(
+        "nn::ConvNet::refresh_int8: no activation ranges yet (run forward first)");
   }
   std::array<float, kMaxConvLayers + 1> ranges{};
   const int filled = std::min(s.calibration_frames, s.window);
@@ -620,15 +628,23 @@ bool ConvNet::copy_weights_from(const ConvNet& other) {
 
 std::optional<WeightsError> ConvNet::save(const std::string& path) const {
   const Storage& s = *s_;
-  ConvNetState st{s.params,   s.avg,     s.m,        s.v,       s.run_mean,
-                  s.run_var,  s.avg_mean, s.avg_var, s.L.total, s.bn_total,
+  ConvNetState st{s.params,
+                  s.avg,
+                  s.m,
+                  s.v,
+                  s.run_mean,
+                  s.run_var,
+                  s.avg_mean,
+                  s.avg_var,
+                  s.L.total,
+                  s.bn_total,
                   const_cast<std::uint64_t*>(&s.steps)};
   return save_convnet(path, s.a, st);
 }
 
 std::optional<WeightsError> ConvNet::load(const std::string& path) {
   Storage& s = *s_;
-  ConvNetState st{s.params,  s.avg,      s.m,       s.v,       s.run_mean, s.run_var,
+  ConvNetState st{s.params,   s.avg,     s.m,       s.v,        s.run_mean, s.run_var,
                   s.avg_mean, s.avg_var, s.L.total, s.bn_total, &s.steps};
   if (auto e = load_convnet(path, s.a, st)) return e;
   s.int8_ready = false;

@@ -20,10 +20,10 @@
 #include <span>
 #include <string>
 
-#include "nn/convnet/convnet_arch.hpp"
-#include "nn/cpu_features.hpp"
-#include "nn/optimizer.hpp"
-#include "nn/weights_file.hpp"
+#include "firmware_like/nn/convnet/convnet_arch.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
+#include "firmware_like/nn/optimizer.hpp"
+#include "firmware_like/nn/weights_file.hpp"
 
 namespace bcnav::fw::nn {
 
@@ -37,7 +37,7 @@ struct ConvNetOptions {
   int batch = 32;  // the largest batch train_batch takes
   OptimizerConfig optimizer{};
   Loss loss = Loss::kMse;
-  float bn_momentum = 0.1f;  // running statistics: r <- (1 - m) r + m batch
+  float bn_momentum = 0.1f;     // running statistics: r <- (1 - m) r + m batch
   int calibration_window = 16;  // int8 activation ranges: max over this many recent frames
 };
 

@@ -1,9 +1,10 @@
-#include "nn/convnet/convnet_arch.hpp"
+#include "firmware_like/nn/convnet/convnet_arch.hpp"
 
 namespace bcnav::fw::nn {
 
 std::string check(const ConvNetArch& a) {
-  if (a.in < 8 || a.in > 256) return "input size must be 8 to 256 pixels, not " + std::to_string(a.in);
+  if (a.in < 8 || a.in > 256)
+    return "input size must be 8 to 256 pixels, not " + std::to_string(a.in);
   if (a.layers < 1 || a.layers > kMaxConvLayers) {
     return "conv layers must be 1 to " + std::to_string(kMaxConvLayers);
   }

@@ -23,11 +23,11 @@ namespace bcnav::fw::nn {
 inline constexpr int kMaxConvLayers = 6;
 
 struct ConvNetArch {
-  int in = 64;      // input width = height, pixels
-  int layers = 5;   // conv layers, 1..kMaxConvLayers
+  int in = 64;     // input width = height, pixels
+  int layers = 5;  // conv layers, 1..kMaxConvLayers
   std::array<int, kMaxConvLayers> channels{32, 32, 64, 64, 128, 0};
-  int head = 64;    // hidden dense units; 0 = the flattened map goes straight to the outputs
-  int out = 8;      // cells
+  int head = 64;  // hidden dense units; 0 = the flattened map goes straight to the outputs
+  int out = 8;    // cells
 
   constexpr int map(int layer) const {  // output width = height of conv `layer`
     int s = in;

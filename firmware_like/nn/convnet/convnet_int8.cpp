@@ -1,10 +1,10 @@
-#include "nn/convnet/convnet_int8.hpp"
+#include "firmware_like/nn/convnet/convnet_int8.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "nn/arena.hpp"
-#include "nn/int8/quantize.hpp"
+#include "firmware_like/nn/arena.hpp"
+#include "firmware_like/nn/int8/quantize.hpp"
 
 namespace bcnav::fw::nn {
 
@@ -12,7 +12,8 @@ namespace {
 
 std::size_t largest_map(const ConvNetArch& a) {
   std::size_t m = 0;
-  for (int l = 0; l < a.layers; ++l) m = std::max(m, std::size_t(a.map(l)) * a.map(l) * a.channels[l]);
+  for (int l = 0; l < a.layers; ++l)
+    m = std::max(m, std::size_t(a.map(l)) * a.map(l) * a.channels[l]);
   return std::max(m, static_cast<std::size_t>(a.head_out()));
 }
 
@@ -59,7 +60,8 @@ void ConvNetInt8::attach(std::span<std::byte> memory) {
     l.wscale = reinterpret_cast<float*>(take(4 * outs));
   };
   for (int l = 0; l < a_.layers; ++l) {
-    layer(conv_[l], 9 * std::size_t(a_.in_c(l)) * a_.channels[l], static_cast<std::size_t>(a_.channels[l]));
+    layer(conv_[l], 9 * std::size_t(a_.in_c(l)) * a_.channels[l],
+          static_cast<std::size_t>(a_.channels[l]));
   }
   if (a_.head > 0) layer(head_, a_.flat() * a_.head, static_cast<std::size_t>(a_.head));
   layer(out_, (a_.head > 0 ? static_cast<std::size_t>(a_.head) : a_.flat()) * a_.out,
@@ -75,14 +77,17 @@ void ConvNetInt8::refresh(const ConvNetLayout& L, const float* w, const float* b
                           const float* bn_shift, const std::size_t* bn_at, const float* ranges) {
   // Quantizes a weight matrix [rows][outs] (each column one output), scaled per output by
   // col_scale (the folded normalization, or 1), into l; returns nothing, fills wscale.
-  auto quantize = [](Layer& l, const float* src, std::size_t rows, int outs, const float* col_scale) {
+  auto quantize = [](Layer& l, const float* src, std::size_t rows, int outs,
+                     const float* col_scale) {
     for (int o = 0; o < outs; ++o) {
       float absmax = 0.0f;
       const float cs = col_scale ? col_scale[o] : 1.0f;
-      for (std::size_t r = 0; r < rows; ++r) absmax = std::max(absmax, std::abs(src[r * outs + o] * cs));
+      for (std::size_t r = 0; r < rows; ++r)
+        absmax = std::max(absmax, std::abs(src[r * outs + o] * cs));
       l.wscale[o] = weight_scale(absmax);
       const float inv = 1.0f / l.wscale[o];
-      for (std::size_t r = 0; r < rows; ++r) l.w[r * outs + o] = quantize_weight(src[r * outs + o] * cs, inv);
+      for (std::size_t r = 0; r < rows; ++r)
+        l.w[r * outs + o] = quantize_weight(src[r * outs + o] * cs, inv);
     }
   };
   float scale_in = 1.0f / 127.5f;  // the image as 2p - 255
@@ -116,8 +121,8 @@ void ConvNetInt8::refresh(const ConvNetLayout& L, const float* w, const float* b
     scale_in = head_.scale_out;
   }
   out_.zero_in = -128;
-  quantize(out_, w + L.out_w.at, a_.head > 0 ? static_cast<std::size_t>(a_.head) : a_.flat(), a_.out,
-           nullptr);
+  quantize(out_, w + L.out_w.at, a_.head > 0 ? static_cast<std::size_t>(a_.head) : a_.flat(),
+           a_.out, nullptr);
   for (int o = 0; o < a_.out; ++o) out_bias_[o] = w[L.out_b.at + o];
   in_scale_out_ = scale_in;
 }
@@ -144,7 +149,8 @@ void ConvNetInt8::forward(std::span<const std::uint8_t> rgb, std::span<float> ou
               const std::size_t px = (std::size_t(iy) * H + ix) * Ci;
               const std::int8_t* wk = q.w + (std::size_t(ky) * 3 + kx) * Ci * Co + co;
               for (int ci = 0; ci < Ci; ++ci) {
-                const std::int32_t v = l == 0 ? image_[px + ci] : std::int32_t(in8[px + ci]) - q.zero_in;
+                const std::int32_t v =
+                    l == 0 ? image_[px + ci] : std::int32_t(in8[px + ci]) - q.zero_in;
                 acc = wrap_add(acc, v * std::int32_t(wk[std::size_t(ci) * Co]));
               }
             }
@@ -173,7 +179,8 @@ void ConvNetInt8::forward(std::span<const std::uint8_t> rgb, std::span<float> ou
     dense(head_, flat, a_.head, buf_[cur], acc);
     std::int8_t* dst = buf_[1 - cur];
     for (int o = 0; o < a_.head; ++o) {
-      dst[o] = requantize(wrap_add(acc[o], head_.bias[o]), {head_.mult[o], head_.shift[o]}, -128, -128, 127);
+      dst[o] = requantize(wrap_add(acc[o], head_.bias[o]), {head_.mult[o], head_.shift[o]}, -128,
+                          -128, 127);
     }
     top = dst;
     top_n = a_.head;

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <span>
 
-#include "nn/convnet/convnet_arch.hpp"
+#include "firmware_like/nn/convnet/convnet_arch.hpp"
 
 namespace bcnav::fw::nn {
 
@@ -27,8 +27,8 @@ class ConvNetInt8 {
   // From the inference weights w (ConvNetLayout), the folded normalization (per channel of
   // every layer, starting at bn_at[l]) and the calibrated maxima of each layer's output and of
   // the head (ranges[layers]).
-  void refresh(const ConvNetLayout& L, const float* w, const float* bn_scale,
-               const float* bn_shift, const std::size_t* bn_at, const float* ranges);
+  void refresh(const ConvNetLayout& L, const float* w, const float* bn_scale, const float* bn_shift,
+               const std::size_t* bn_at, const float* ranges);
   void forward(std::span<const std::uint8_t> rgb, std::span<float> out) const;
 
  private:
@@ -37,7 +37,7 @@ class ConvNetInt8 {
     std::int32_t* bias = nullptr;
     std::int32_t* mult = nullptr;
     std::int32_t* shift = nullptr;
-    float* wscale = nullptr;  // per output: dequantizing the last layer
+    float* wscale = nullptr;   // per output: dequantizing the last layer
     std::int32_t zero_in = 0;  // subtracted from each input value (-128, or 0 for the image)
     float scale_out = 1.0f;
   };

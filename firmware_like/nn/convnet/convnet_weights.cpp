@@ -1,4 +1,4 @@
-#include "nn/convnet/convnet_weights.hpp"
+#include "firmware_like/nn/convnet/convnet_weights.hpp"
 
 #include <bit>
 #include <cmath>
@@ -38,7 +38,8 @@ WeightsError error(WeightsError::Kind kind, const std::string& path, const std::
 void write_arch(std::uint8_t* h, const ConvNetArch& a) {
   put<std::int32_t>(h, 16, a.in);
   put<std::int32_t>(h, 20, a.layers);
-  for (int l = 0; l < kMaxConvLayers; ++l) put<std::int32_t>(h, 24 + 4 * std::size_t(l), a.channels[l]);
+  for (int l = 0; l < kMaxConvLayers; ++l)
+    put<std::int32_t>(h, 24 + 4 * std::size_t(l), a.channels[l]);
   put<std::int32_t>(h, 48, a.head);
   put<std::int32_t>(h, 52, a.out);
 }
@@ -47,7 +48,8 @@ ConvNetArch read_arch(const std::uint8_t* h) {
   ConvNetArch a;
   a.in = get<std::int32_t>(h, 16);
   a.layers = get<std::int32_t>(h, 20);
-  for (int l = 0; l < kMaxConvLayers; ++l) a.channels[l] = get<std::int32_t>(h, 24 + 4 * std::size_t(l));
+  for (int l = 0; l < kMaxConvLayers; ++l)
+    a.channels[l] = get<std::int32_t>(h, 24 + 4 * std::size_t(l));
   a.head = get<std::int32_t>(h, 48);
   a.out = get<std::int32_t>(h, 52);
   return a;
@@ -139,7 +141,8 @@ std::optional<WeightsError> save_convnet(const std::string& path, const ConvNetA
 
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) return error(WeightsError::Kind::kCannotOpen, tmp, "cannot be created for writing");
+  if (f == nullptr)
+    return error(WeightsError::Kind::kCannotOpen, tmp, "cannot be created for writing");
   bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
   ok = std::fflush(f) == 0 && ok;
   ok = std::fclose(f) == 0 && ok;
@@ -171,8 +174,8 @@ std::optional<WeightsError> load_convnet(const std::string& path, const ConvNetA
   const ConvNetArch in_file = read_arch(h);
   if (!(in_file == arch)) {
     return error(WeightsError::Kind::kWrongArchitecture, path,
-                 "holds another network (" + first_difference(in_file, arch) + "; file: " +
-                     describe(in_file) + ")");
+                 "holds another network (" + first_difference(in_file, arch) +
+                     "; file: " + describe(in_file) + ")");
   }
   if (get<std::uint32_t>(h, 64) != s.block || get<std::uint32_t>(h, 68) != s.channels) {
     return error(WeightsError::Kind::kCorruptHeader, path,
@@ -181,7 +184,8 @@ std::optional<WeightsError> load_convnet(const std::string& path, const ConvNetA
   const std::size_t floats = 4 * s.block + 4 * s.channels;
   const std::size_t expected = kHeader + floats * 4;
   if (get<std::uint64_t>(h, 72) != floats * 4) {
-    return error(WeightsError::Kind::kCorruptHeader, path, "payload size does not match the architecture");
+    return error(WeightsError::Kind::kCorruptHeader, path,
+                 "payload size does not match the architecture");
   }
   if (bytes.size() < expected) {
     return error(WeightsError::Kind::kTruncated, path,

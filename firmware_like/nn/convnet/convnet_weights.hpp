@@ -30,8 +30,8 @@
 #include <optional>
 #include <string>
 
-#include "nn/convnet/convnet_arch.hpp"
-#include "nn/weights_file.hpp"
+#include "firmware_like/nn/convnet/convnet_arch.hpp"
+#include "firmware_like/nn/weights_file.hpp"
 
 namespace bcnav::fw::nn {
 

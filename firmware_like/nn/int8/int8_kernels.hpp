@@ -16,7 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "nn/cpu_features.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
 
 namespace bcnav::fw::nn::int8k {
 

@@ -13,7 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "nn/int8/int8_kernels.hpp"
+#include "firmware_like/nn/int8/int8_kernels.hpp"
 
 namespace bcnav::fw::nn::int8k {
 namespace {
@@ -184,7 +184,7 @@ struct V {
   }
 };
 
-#include "nn/int8/int8_kernels_impl.inl"
+#include "firmware_like/nn/int8/int8_kernels_impl.inl"
 
 constexpr Int8Kernels kAvx2 = make_int8_kernels("avx2");
 

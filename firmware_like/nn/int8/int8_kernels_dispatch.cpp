@@ -1,7 +1,7 @@
 // Picks the int8 kernel table for an Isa (capped by what the CPU runs). Without the x86 kernel
 // files (BCNAV_NN_X86 0) the AVX2 / AVX-512 tables are the portable one.
-#include "nn/cpu_features.hpp"
-#include "nn/int8/int8_kernels.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
+#include "firmware_like/nn/int8/int8_kernels.hpp"
 
 namespace bcnav::fw::nn::int8k {
 

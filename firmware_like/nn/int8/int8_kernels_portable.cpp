@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "nn/int8/int8_kernels.hpp"
-#include "nn/int8/quantize.hpp"
+#include "firmware_like/nn/int8/int8_kernels.hpp"
+#include "firmware_like/nn/int8/quantize.hpp"
 
 namespace bcnav::fw::nn::int8k {
 namespace {

@@ -1,14 +1,14 @@
 // Int8Engine: the refresh (quantization of the float master weights and the calibrated
 // ranges into the arena) and the fast forward pass through the kernel table of its Isa. The
 // plain-loop forward_reference() is in int8_reference.cpp.
-#include "nn/int8/int8_network.hpp"
+#include "firmware_like/nn/int8/int8_network.hpp"
 
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
-#include "nn/int8/int8_kernels.hpp"
-#include "nn/int8/int8_requant_arrays.hpp"
+#include "firmware_like/nn/int8/int8_kernels.hpp"
+#include "firmware_like/nn/int8/int8_requant_arrays.hpp"
 
 namespace bcnav::fw::nn {
 namespace {

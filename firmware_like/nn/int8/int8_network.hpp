@@ -31,10 +31,10 @@
 #include <cstdint>
 #include <span>
 
-#include "nn/arch.hpp"
-#include "nn/cpu_features.hpp"
-#include "nn/int8/quantize.hpp"
-#include "nn/thread_pool.hpp"
+#include "firmware_like/nn/arch.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
+#include "firmware_like/nn/int8/quantize.hpp"
+#include "firmware_like/nn/thread_pool.hpp"
 
 namespace bcnav::fw::nn {
 

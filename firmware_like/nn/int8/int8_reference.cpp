@@ -8,9 +8,9 @@
 #include <span>
 #include <stdexcept>
 
-#include "nn/int8/int8_network.hpp"
-#include "nn/int8/int8_requant_arrays.hpp"
-#include "nn/int8/quantize.hpp"
+#include "firmware_like/nn/int8/int8_network.hpp"
+#include "firmware_like/nn/int8/int8_requant_arrays.hpp"
+#include "firmware_like/nn/int8/quantize.hpp"
 
 namespace bcnav::fw::nn {
 namespace {

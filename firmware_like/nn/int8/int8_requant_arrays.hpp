@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "nn/int8/quantize.hpp"
+#include "firmware_like/nn/int8/quantize.hpp"
 
 namespace bcnav::fw::nn {
 

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <type_traits>
 
-#include "nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
@@ -74,7 +74,7 @@ constexpr int kBwK = 4;
 constexpr int kBdNV = 1;
 constexpr int kBdPC = 12;
 
-#include "nn/kernels/simd_impl.inl"
+#include "firmware_like/nn/kernels/simd_impl.inl"
 
 constexpr FloatKernels kAvx2 = make_kernels("avx2");
 

@@ -1,7 +1,7 @@
 // Picks the fastest kernel table the CPU supports, once (best_isa() honours BCNAV_NN_ISA).
 // Without the x86 kernel files (BCNAV_NN_X86 0) the AVX2 / AVX-512 tables are the portable one.
-#include "nn/cpu_features.hpp"
-#include "nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
 
 namespace bcnav::fw::nn {
 

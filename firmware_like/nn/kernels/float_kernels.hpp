@@ -30,7 +30,7 @@
 
 #include <cstddef>
 
-#include "nn/cpu_features.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
 
 namespace bcnav::fw::nn {
 

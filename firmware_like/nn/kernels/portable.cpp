@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <type_traits>
 
-#include "nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
@@ -91,7 +91,7 @@ constexpr int kBwK = 2;
 constexpr int kBdNV = 2;
 constexpr int kBdPC = 4;
 
-#include "nn/kernels/simd_impl.inl"
+#include "firmware_like/nn/kernels/simd_impl.inl"
 
 constexpr FloatKernels kPortable = make_kernels("portable");
 

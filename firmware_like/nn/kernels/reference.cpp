@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <limits>
 
-#include "nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
 
 namespace bcnav::fw::nn {
 namespace {

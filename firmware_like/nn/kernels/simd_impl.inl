@@ -580,7 +580,9 @@ float max_value(const float* v, Range range) {
   return max_over<false>(v, range, -__builtin_huge_valf());
 }
 
-float max_abs(const float* v, Range range) { return max_over<true>(v, range, 0.0f); }
+float max_abs(const float* v, Range range) {
+  return max_over<true>(v, range, 0.0f);
+}
 
 constexpr FloatKernels make_kernels(const char* name) {
   return FloatKernels{name,

@@ -8,13 +8,13 @@
 #include <span>
 #include <vector>
 
-#include "analysis/allocentric.hpp"
-#include "analysis/blocked_ahead.hpp"
-#include "analysis/metrics.hpp"
-#include "nav/clearance_policy.hpp"
-#include "nav/cnn_paper_policy.hpp"
-#include "support/synthetic_run.hpp"
-#include "world/world_loader.hpp"
+#include "firmware_like/nav/clearance_policy.hpp"
+#include "firmware_like/nav/cnn_paper_policy.hpp"
+#include "sim_backend/world/world_loader.hpp"
+#include "tests/support/synthetic_run.hpp"
+#include "tools/analysis/allocentric.hpp"
+#include "tools/analysis/blocked_ahead.hpp"
+#include "tools/analysis/metrics.hpp"
 
 namespace bcnav::tools::analysis {
 namespace {
@@ -37,7 +37,8 @@ TEST(Metrics, DistanceOfASquarePath) {
   for (int side = 0; side < 4; ++side) {
     for (int k = 0; k < 10; ++k) {
       const double f = k / 10.0;
-      poses.push_back(at(0, cx[side] + f * (cx[side + 1] - cx[side]), cy[side] + f * (cy[side + 1] - cy[side])));
+      poses.push_back(at(0, cx[side] + f * (cx[side + 1] - cx[side]),
+                         cy[side] + f * (cy[side + 1] - cy[side])));
     }
   }
   poses.push_back(at(0, 0, 0));
@@ -214,17 +215,13 @@ TEST(BlockedAhead, ClearanceRuleIsACentreCellAtTheBlockActivation) {
     bool blocked;
   };
   const std::vector<Case> cases = {
-      {with(8, 0, on), true},
-      {with(8, 0, off), false},
+      {with(8, 0, on), true},    {with(8, 0, off), false},
       {with(8, 1, 1.0f), false},  // 45 degrees: beside the path, not ahead (centre is +-20)
-      {with(8, 7, 1.0f), false},
-      {with(8, 0, 1.5f), true},   // clamped to 1
-      {with(12, 0, on), true},
-      {with(12, 1, 1.0f), false},  // 30 degrees
-      {with(24, 1, on), true},     // 15 degrees: a centre cell of b24
-      {with(24, 23, on), true},
-      {with(24, 2, 1.0f), false},  // 30 degrees
-      {with(8, 4, nan), true},     // a NaN anywhere reads as blocked
+      {with(8, 7, 1.0f), false}, {with(8, 0, 1.5f), true},    // clamped to 1
+      {with(12, 0, on), true},   {with(12, 1, 1.0f), false},  // 30 degrees
+      {with(24, 1, on), true},                                // 15 degrees: a centre cell of b24
+      {with(24, 23, on), true},  {with(24, 2, 1.0f), false},  // 30 degrees
+      {with(8, 4, nan), true},                                // a NaN anywhere reads as blocked
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     EXPECT_EQ(blocked_ahead(BlockedAheadRule::kClearance, cases[i].a), cases[i].blocked) << i;

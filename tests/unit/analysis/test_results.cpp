@@ -15,28 +15,19 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/manifest.hpp"
-#include "analysis/results.hpp"
-#include "nav/clearance_policy.hpp"
-#include "support/synthetic_run.hpp"
-#include "support/temp_files.hpp"
+#include "firmware_like/nav/clearance_policy.hpp"
+#include "tests/support/synthetic_experiment.hpp"
+#include "tests/support/synthetic_run.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/analysis/results.hpp"
 
 namespace bcnav::tools::analysis {
 namespace {
 
 namespace fs = std::filesystem;
 
-// An empty folder of this test's own in the test process's folder (kept if a test fails).
-fs::path fresh_dir(const char* what) {
-  const fs::path d = test::temp_path(
-      std::string(what) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 TEST(Manifest, RoundTrip) {
-  const fs::path d = fresh_dir("manifest");
+  const fs::path d = test::fresh_test_dir("manifest");
   Manifest m;
   m.protocol = "smoke";
   m.segment_s = 12.5;
@@ -68,53 +59,28 @@ TEST(Manifest, RoundTrip) {
   EXPECT_THROW(read_manifest((d / "missing.json").string()), std::runtime_error);
 }
 
-class Experiment : public ::testing::Test {
+// The synthetic experiment: b8 in the room "ana_room".
+class Experiment : public test::SyntheticExperiment {
  protected:
-  void SetUp() override {
-    dir_ = fresh_dir("experiment");
-    std::ofstream((dir_ / "room.yaml").string()) << test::room_yaml();
-    m_.protocol = "smoke";
-    m_.variants = {"b8"};
-    m_.seeds = {1};
-    m_.test_worlds = {"room.yaml"};
-  }
-
-  RunEntry& add_run(const std::string& id, const std::string& variant, const std::string& phase,
-                    int cycle, const std::string& status) {
-    RunEntry r;
-    r.id = id;
-    r.variant = variant;
-    r.cells = variant == "laser" || variant == "blind" ? "b8" : variant;
-    r.policy = variant == "laser" || variant == "blind" ? variant : "clearance";
-    r.seed = 1;
-    r.phase = phase;
-    r.cycle = cycle;
-    r.world = "ana_room";
-    r.world_path = "room.yaml";  // relative to the experiment folder
-    r.dir = id;
-    r.recording = id + "/run.mcap";
-    r.event_log = id + "/events.csv";
-    r.status = status;
-    m_.runs.push_back(r);
-    return m_.runs.back();
-  }
+  Experiment() : SyntheticExperiment("experiment", "ana_room") { m_.variants = {"b8"}; }
 
   // A test episode: 10 s at 20 Hz driving east at `speed` from (1, 2), `contacts` contact
   // begins, every frame predicting `err` above the target on every cell of 8.
-  void write_episode(const RunEntry& r, double speed, int contacts, float err, int interventions = 0) {
-    fs::create_directories(dir_ / r.dir);
-    test::McapRun run((dir_ / r.recording).string());
+  void write_episode(const RunEntry& r, double speed, int contacts, float err,
+                     int interventions = 0) {
+    test::McapRun run(recording_path(r));
     for (int k = 0; k <= 200; ++k) {
       const double t = 0.05 * k;
       run.pose(t, 1.0 + std::min(2.0, speed * t), 2.0, 0.0, speed);
       if (k < contacts) run.contact(t + 0.01, msg::CONTACT_BEGIN);
       if (k % 10 == 0) {
         const float tgt = k % 20 == 0 ? 0.2f : 0.6f;
-        run.activations(t, msg::CELLS_B8, std::vector<float>(8, tgt + err), std::vector<float>(8, tgt), 0);
+        run.activations(t, msg::CELLS_B8, std::vector<float>(8, tgt + err),
+                        std::vector<float>(8, tgt), 0);
       }
       run.tick(t);
     }
-    test::EventLogWriter log((dir_ / r.event_log).string());
+    test::EventLogWriter log(event_log_path(r));
     for (int i = 1; i <= interventions; ++i) log.row("intervention", 1.0 * i, i);
   }
 
@@ -124,8 +90,7 @@ class Experiment : public ::testing::Test {
   using Cells = std::pair<std::vector<float>, std::vector<float>>;
   void write_drive(const RunEntry& r, int still_ticks, double speed,
                    const std::function<Cells(int)>& cells) {
-    fs::create_directories(dir_ / r.dir);
-    test::McapRun run((dir_ / r.recording).string());
+    test::McapRun run(recording_path(r));
     for (int k = 0; k <= 200; ++k) {
       const double t = 0.05 * k;
       const double x = 1.0 + speed * 0.05 * std::max(0, k - still_ticks);
@@ -136,25 +101,22 @@ class Experiment : public ::testing::Test {
       }
       run.tick(t);
     }
-    test::EventLogWriter log((dir_ / r.event_log).string());
+    test::EventLogWriter log(event_log_path(r));
   }
 
   void write_training(const RunEntry& r, const std::vector<double>& losses, int interventions) {
-    fs::create_directories(dir_ / r.dir);
     {
-      test::McapRun run((dir_ / r.recording).string());
+      test::McapRun run(recording_path(r));
       for (int k = 0; k <= 20; ++k) {
         run.pose(0.05 * k, 1.0, 1.0, 0.0, 0.0);
         run.tick(0.05 * k);
       }
     }
-    test::EventLogWriter log((dir_ / r.event_log).string());
-    for (std::size_t i = 0; i < losses.size(); ++i) log.row("train", 0.5 * static_cast<double>(i), losses[i], static_cast<double>(i + 1));
+    test::EventLogWriter log(event_log_path(r));
+    for (std::size_t i = 0; i < losses.size(); ++i)
+      log.row("train", 0.5 * static_cast<double>(i), losses[i], static_cast<double>(i + 1));
     for (int i = 1; i <= interventions; ++i) log.row("intervention", 1.0 * i, i);
   }
-
-  fs::path dir_;
-  Manifest m_;
 };
 
 TEST_F(Experiment, ResultsFromASyntheticExperiment) {
@@ -162,7 +124,8 @@ TEST_F(Experiment, ResultsFromASyntheticExperiment) {
   std::vector<double> c1;
   for (int i = 0; i < 10; ++i) c1.push_back(1.0 - 0.1 * i);
   write_training(add_run("b8/seed1/train/c1", "b8", "train", 1, "done"), c1, 0);
-  write_training(add_run("b8/seed1/train/c3", "b8", "train", 3, "done"), std::vector<double>(10, 0.04), 2);
+  write_training(add_run("b8/seed1/train/c3", "b8", "train", 3, "done"),
+                 std::vector<double>(10, 0.04), 2);
   // Tests: b8 two episodes (one clean, one with a contact), laser clean; plus a failed, an
   // interrupted and a pending run, and a done run whose recording is missing.
   write_episode(add_run("b8/seed1/test/e0", "b8", "test", 0, "done"), 1.0, 0, 0.1f);
@@ -367,7 +330,8 @@ TEST_F(Experiment, NavigationMeasuresAgainstTheLaserAreExact) {
   EXPECT_EQ(laser.blocked_ahead.frames, 0);
 
   // The targets of b8, with the measured values.
-  auto target_of = [&](const std::string& variant, const std::string& metric) -> const TargetCheck& {
+  auto target_of = [&](const std::string& variant,
+                       const std::string& metric) -> const TargetCheck& {
     for (const TargetCheck& t : r.targets) {
       if (t.variant == variant && t.metric == metric) return t;
     }
@@ -389,10 +353,10 @@ TEST_F(Experiment, NavigationMeasuresAgainstTheLaserAreExact) {
   write_results(r, dir_.string());
   std::ifstream in((dir_ / "results.md").string());
   const std::string md((std::istreambuf_iterator<char>(in)), {});
-  for (const char* s : {"| cell 0 MSE |", "| blocked ahead right |", "| false-open |",
-                        "| coverage / laser |", "| blocked - laser (points) |", "| +50.0 |",
-                        "| 0.60 |", "| 100.0% of 11 |", "| blocked_ahead_right | >= 0.95 |",
-                        "not evaluated"}) {
+  for (const char* s :
+       {"| cell 0 MSE |", "| blocked ahead right |", "| false-open |", "| coverage / laser |",
+        "| blocked - laser (points) |", "| +50.0 |", "| 0.60 |", "| 100.0% of 11 |",
+        "| blocked_ahead_right | >= 0.95 |", "not evaluated"}) {
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
   }
   const std::string table = format_results_table(r);

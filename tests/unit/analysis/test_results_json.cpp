@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "analysis/results.hpp"
+#include "tools/analysis/results.hpp"
 
 namespace bcnav::tools::analysis {
 namespace {

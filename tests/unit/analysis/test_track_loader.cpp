@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "analysis/track.hpp"
-#include "support/synthetic_run.hpp"
-#include "support/temp_files.hpp"
+#include "tests/support/synthetic_run.hpp"
+#include "tests/support/temp_files.hpp"
+#include "tools/analysis/track.hpp"
 
 namespace bcnav::tools::analysis {
 namespace {

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <vector>
 
-#include "cells/cells.hpp"
+#include "firmware_like/cells/cells.hpp"
 
 namespace bcnav::fw::cells {
 namespace {

@@ -1,7 +1,7 @@
 # The experiment's plan (tools/experiment/protocol.cpp): pure, no processes.
 if(TARGET bcnav_experiment_plan)
   bcnav_gtest(test_experiment_plan LABEL unit
-    SOURCES protocol_test.cpp
+    SOURCES test_protocol.cpp
     LIBS bcnav_experiment_plan)
 endif()
 
@@ -9,7 +9,7 @@ endif()
 # the dry run of bcnav-experiment listing them.
 if(TARGET bcnav_experiment_worlds)
   bcnav_gtest(test_experiment_generated_worlds LABEL unit
-    SOURCES generated_worlds_test.cpp
+    SOURCES test_generated_worlds.cpp
     LIBS bcnav_experiment_worlds)
 endif()
 if(TARGET bcnav-experiment)

@@ -6,9 +6,9 @@
 #include <chrono>
 #include <thread>
 
-#include "control/controller.hpp"
+#include "firmware_like/control/controller.hpp"
 #include "hal/loopback/loopback_board.hpp"
-#include "simulation/simulation.hpp"
+#include "sim_backend/simulation/simulation.hpp"
 
 namespace bcnav::test {
 namespace {

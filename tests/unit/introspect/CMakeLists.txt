@@ -3,6 +3,6 @@
 # bcnav_introspect) is not built with BCNAV_SANITIZE.
 if(TARGET bcnav_introspect)
   bcnav_gtest(test_introspect LABEL unit
-    SOURCES introspect_test.cpp
+    SOURCES test_introspect.cpp
     LIBS bcnav_introspect)
 endif()

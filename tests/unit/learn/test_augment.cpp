@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "learn/augment.hpp"
+#include "firmware_like/learn/augment.hpp"
 
 namespace bcnav::fw::learn {
 namespace {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "learn/replay_buffer.hpp"
-#include "support/temp_files.hpp"
+#include "firmware_like/learn/replay_buffer.hpp"
+#include "tests/support/temp_files.hpp"
 
 namespace bcnav::fw::learn {
 namespace {

@@ -3,6 +3,8 @@
 // count their messages without trusting the code under test).
 #pragma once
 
+#include <unistd.h>
+
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -10,10 +12,9 @@
 #include <iterator>
 #include <random>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
-#include "mcap/mcap.hpp"
+#include "idl/mcap/mcap.hpp"
 
 namespace bcnav::mcap::test {
 
@@ -39,7 +40,8 @@ inline std::uint64_t get_u64(const std::vector<std::uint8_t>& b, std::size_t at)
   return v;
 }
 inline void put_u64(std::vector<std::uint8_t>& b, std::size_t at, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) b[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+  for (int i = 0; i < 8; ++i)
+    b[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
 struct TopRecord {
@@ -108,8 +110,11 @@ inline std::vector<Sent> write_reference(const std::string& path, Compression c,
   std::vector<Sent> sent;
   const std::size_t sizes[] = {0, 1, 17, 1000, 4096, 65536, 200000};
   for (int i = 0; i < n; ++i) {
-    Sent m{ch[i % 3], static_cast<std::uint32_t>(i / 3), 1'000'000'000ull + 10'000'000ull * i,
-           999'000'000ull + 10'000'000ull * i, {}};
+    Sent m{ch[i % 3],
+           static_cast<std::uint32_t>(i / 3),
+           1'000'000'000ull + 10'000'000ull * i,
+           999'000'000ull + 10'000'000ull * i,
+           {}};
     m.data.resize(sizes[static_cast<std::size_t>(i) % std::size(sizes)]);
     // Compressible but not constant: runs of seeded bytes.
     for (std::size_t k = 0; k < m.data.size(); ++k)

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "nav_eval/closed_loop.hpp"
+#include "tools/nav_eval/closed_loop.hpp"
 
 namespace bcnav::tools::nav_eval {
 namespace {

@@ -6,13 +6,13 @@
 #include <numbers>
 #include <vector>
 
-#include "cells/scan_view.hpp"
-#include "nav/blind_policy.hpp"
-#include "nav/clearance_policy.hpp"
-#include "nav/cnn_paper_policy.hpp"
-#include "nav/laser_policy.hpp"
-#include "nav/safety_layer.hpp"
-#include "nav/turn_rng.hpp"
+#include "firmware_like/cells/scan_view.hpp"
+#include "firmware_like/nav/blind_policy.hpp"
+#include "firmware_like/nav/clearance_policy.hpp"
+#include "firmware_like/nav/cnn_paper_policy.hpp"
+#include "firmware_like/nav/laser_policy.hpp"
+#include "firmware_like/nav/safety_layer.hpp"
+#include "firmware_like/nav/turn_rng.hpp"
 
 namespace bcnav::fw::nav {
 namespace {

@@ -1,3 +1,3 @@
 bcnav_gtest(test_command_tracker LABEL unit
-  SOURCES command_tracker_test.cpp
+  SOURCES test_command_tracker.cpp
   LIBS bcnav_sim_commands)

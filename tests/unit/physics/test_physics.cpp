@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "physics/robot.hpp"
+#include "sim_backend/physics/robot.hpp"
 
 namespace bcnav::sim {
 namespace {

@@ -12,7 +12,7 @@
 #include "bcnav_msgs/Pose2DPubSubTypes.h"
 #include "bcnav_msgs/SimTickPubSubTypes.h"
 #include "hal/replay/message_source.hpp"
-#include "support/cdr.hpp"
+#include "tests/support/cdr.hpp"
 
 namespace bcnav::test {
 
@@ -35,7 +35,7 @@ inline double pose_value(int k) {
 
 class RecordingBuilder {
  public:
-  explicit RecordingBuilder(replay::MemorySource& out) : out_(out) {}
+  explicit RecordingBuilder(hal::replay::MemorySource& out) : out_(out) {}
 
   void scan(int k) {
     msg::LaserScan s;
@@ -126,7 +126,7 @@ class RecordingBuilder {
     log_ns_ += 1000;
     out_.add(topic, type, log_ns_, log_ns_ - 10, std::move(bytes));
   }
-  replay::MemorySource& out_;
+  hal::replay::MemorySource& out_;
   std::uint64_t log_ns_ = 1'700'000'000'000'000'000ULL;
   std::uint64_t scan_seq_ = 0, pose_seq_ = 0, camera_seq_ = 0, tick_seq_ = 0;
 };

@@ -6,7 +6,7 @@
 
 #include "hal/replay/drive_compare.hpp"
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 namespace {
 
 TEST(DriveComparator, MatchesByTickWhicheverSideArrivesFirst) {
@@ -80,4 +80,4 @@ TEST(DriveComparator, NanIsComparedByBits) {
 }
 
 }  // namespace
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

@@ -8,7 +8,7 @@
 
 #include "hal/replay/log_time_order.hpp"
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 namespace {
 
 constexpr std::uint64_t kMs = 1'000'000;
@@ -57,4 +57,4 @@ TEST(LogTimeOrder, StopsWhenTheCallbackSaysSo) {
 }
 
 }  // namespace
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

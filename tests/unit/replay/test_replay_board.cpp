@@ -6,15 +6,15 @@
 #include <memory>
 
 #include "hal/replay/replay_board.hpp"
-#include "unit/replay/fake_controller.hpp"
-#include "unit/replay/recording_builder.hpp"
+#include "tests/unit/replay/fake_controller.hpp"
+#include "tests/unit/replay/recording_builder.hpp"
 
 namespace bcnav {
 namespace {
 
+using hal::replay::MemorySource;
 using hal::replay::ReplayBoard;
 using hal::replay::ReplayBoardResult;
-using replay::MemorySource;
 using test::RecordingBuilder;
 using test::RecordingSpec;
 

@@ -4,14 +4,14 @@
 #include <gtest/gtest.h>
 
 #include "hal/replay/replay_board.hpp"
-#include "support/alloc_counter.hpp"
-#include "unit/replay/recording_builder.hpp"
+#include "tests/support/alloc_counter.hpp"
+#include "tests/unit/replay/recording_builder.hpp"
 
 namespace bcnav {
 namespace {
 
 TEST(ReplayBoardAlloc, ControlThreadAllocatesNothingAfterTheFirstTick) {
-  auto source = std::make_unique<replay::MemorySource>("mem.mcap");
+  auto source = std::make_unique<hal::replay::MemorySource>("mem.mcap");
   test::RecordingBuilder(*source).run({.ticks = 200, .contact_tick = 50});
   hal::replay::ReplayBoard board(std::move(source));
   hal::Board b = board.board();

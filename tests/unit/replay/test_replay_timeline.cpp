@@ -6,7 +6,7 @@
 
 #include "hal/replay/replay_timeline.hpp"
 
-namespace bcnav::replay {
+namespace bcnav::hal::replay {
 namespace {
 
 constexpr std::int64_t kS = 1'000'000'000;
@@ -55,4 +55,4 @@ TEST(ReplayTimeline, ClockNames) {
 }
 
 }  // namespace
-}  // namespace bcnav::replay
+}  // namespace bcnav::hal::replay

@@ -2,7 +2,7 @@
 // page references every figure it was given.
 #include <gtest/gtest.h>
 
-#include "report/html.hpp"
+#include "tools/report/html.hpp"
 
 namespace bcnav::tools::report {
 namespace {
@@ -14,7 +14,8 @@ TEST(Html, EscapesMarkup) {
 
 TEST(Html, MarkdownTableBecomesAnEscapedHtmlTable) {
   const std::string h = markdown_to_html(
-      "# Results\n\n| variant | MSE |\n|---|---:|\n| **b8** | 0.03 |\n| <b12> | 0.04 |\n\ntext & more\n"
+      "# Results\n\n| variant | MSE |\n|---|---:|\n| **b8** | 0.03 |\n| <b12> | 0.04 |\n\ntext & "
+      "more\n"
       "- a bullet\n");
   EXPECT_NE(h.find("<h2>Results</h2>"), std::string::npos);
   EXPECT_NE(h.find("<th>variant</th><th>MSE</th>"), std::string::npos);

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "report/figures/figures.hpp"
-#include "report/plot/axes.hpp"
-#include "report/plot/canvas.hpp"
-#include "report/plot/colormap.hpp"
-#include "report/plot/polar.hpp"
-#include "report/plot/ticks.hpp"
-#include "report/stats.hpp"
+#include "tools/report/figures/figures.hpp"
+#include "tools/report/plot/axes.hpp"
+#include "tools/report/plot/canvas.hpp"
+#include "tools/report/plot/colormap.hpp"
+#include "tools/report/plot/polar.hpp"
+#include "tools/report/plot/ticks.hpp"
+#include "tools/report/stats.hpp"
 
 namespace bcnav::tools::report::plot {
 namespace {
@@ -34,7 +34,7 @@ TEST(Canvas, VerticalTextDrawsInkWithoutErasingTheBackground) {
   cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
   double lo = 0, hi = 0;
   cv::minMaxLoc(grey, &lo, &hi);
-  EXPECT_LT(lo, 100);                           // ink
+  EXPECT_LT(lo, 100);                               // ink
   EXPECT_EQ(img(2, 50), cv::Vec3b(225, 225, 225));  // background above the text kept
 }
 
@@ -78,7 +78,7 @@ TEST(Polar, CellZeroPointsUpAndCellsTurnCounterClockwise) {
   const cv::Point2d c(100, 100);
   const cv::Point2d p0 = polar_point(c, 50, 0, 8, 1.0);
   EXPECT_NEAR(p0.x, 100, 1e-9);
-  EXPECT_NEAR(p0.y, 50, 1e-9);  // up
+  EXPECT_NEAR(p0.y, 50, 1e-9);                           // up
   const cv::Point2d p2 = polar_point(c, 50, 2, 8, 1.0);  // 90 deg counter-clockwise: left
   EXPECT_NEAR(p2.x, 50, 1e-9);
   EXPECT_NEAR(p2.y, 100, 1e-9);

@@ -15,11 +15,11 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "analysis/manifest.hpp"
-#include "cells/place.hpp"
-#include "report/report.hpp"
-#include "support/synthetic_run.hpp"
-#include "support/temp_files.hpp"
+#include "firmware_like/cells/place.hpp"
+#include "tests/support/synthetic_experiment.hpp"
+#include "tests/support/synthetic_run.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/report/report.hpp"
 
 namespace bcnav::tools::report {
 namespace {
@@ -67,59 +67,31 @@ void write_event_log(const std::string& path, int samples) {
   }
 }
 
-class ReportFolder : public ::testing::Test {
+// The synthetic experiment: b8 trained and tested, g24 tested, b12 failed, in "report_room".
+class ReportFolder : public test::SyntheticExperiment {
  protected:
-  void SetUp() override {
-    dir_ = test::temp_path(std::string("report_") +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "room.yaml") << test::room_yaml(/*partition=*/false, "report_room");
-    m_.protocol = "smoke";
+  ReportFolder() : SyntheticExperiment("report", "report_room") {
     m_.train_worlds = {"room.yaml"};
-    m_.test_worlds = {"room.yaml"};
     m_.variants = {"b8", "g24"};
-    m_.seeds = {1};
     add("b8/seed1/train/c1-w1", "b8", "train", 1, msg::CELLS_B8, 8);
     add("b8/seed1/test/room-e0", "b8", "test", 0, msg::CELLS_B8, 8);
     add("g24/seed1/test/room-e0", "g24", "test", 0, msg::CELLS_G24, 24);
-    analysis::RunEntry failed;
-    failed.id = "b12/seed1/test/room-e0";
-    failed.variant = "b12";
-    failed.phase = "test";
-    failed.status = "failed";
-    failed.error = "controller exited with status 3 <stderr>";
-    m_.runs.push_back(failed);
-    analysis::write_manifest(m_, (dir_ / "experiment.json").string());
+    add_run("b12/seed1/test/room-e0", "b12", "test", 0, "failed").error =
+        "controller exited with status 3 <stderr>";
+    write_manifest();
   }
+  // A finished run with its recording and event log.
   void add(const std::string& id, const std::string& variant, const std::string& phase, int cycle,
            std::uint8_t cells, int count) {
-    analysis::RunEntry r;
-    r.id = id;
-    r.variant = variant;
-    r.cells = variant;
-    r.phase = phase;
-    r.cycle = cycle;
-    r.seed = 1;
-    r.world = "report_room";
-    r.world_path = (dir_ / "room.yaml").string();
-    r.dir = id;
-    r.recording = id + "/run.mcap";
-    r.event_log = id + "/events.csv";
-    r.status = "done";
-    fs::create_directories(dir_ / id);
-    write_run((dir_ / r.recording).string(), cells, count, 6.0);
-    write_event_log((dir_ / r.event_log).string(), phase == "train" ? 60 : 0);
-    m_.runs.push_back(r);
+    const analysis::RunEntry& r = add_run(id, variant, phase, cycle);
+    write_run(recording_path(r), cells, count, 6.0);
+    write_event_log(event_log_path(r), phase == "train" ? 60 : 0);
   }
 
   static std::string slurp(const fs::path& p) {
     std::ifstream f(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(f), {}};
   }
-
-  fs::path dir_;
-  analysis::Manifest m_;
 };
 
 TEST_F(ReportFolder, WritesPngFiguresAndAPageThatReferencesThem) {
@@ -188,8 +160,8 @@ TEST_F(ReportFolder, ExistingResultsAreTheSourceOfThePagesNumbers) {
   const std::string html = slurp(out.html_path);
   EXPECT_NE(html.find("<td>0.4321</td>"), std::string::npos);
   EXPECT_NE(html.find("inf (no distance)"), std::string::npos);
-  for (const char* cell : {"<td>0.0123</td>", "<td>87.5%</td>", "<td>6.2%</td>", "<td>0.46</td>",
-                           "<td>+34.5</td>"}) {
+  for (const char* cell :
+       {"<td>0.0123</td>", "<td>87.5%</td>", "<td>6.2%</td>", "<td>0.46</td>", "<td>+34.5</td>"}) {
     EXPECT_NE(html.find(cell), std::string::npos) << cell;
   }
   // The g24 row: its absent measures as "-", the rest as before.
@@ -223,7 +195,7 @@ TEST_F(ReportFolder, CorruptResultsJsonNamesTheFile) {
 
 TEST_F(ReportFolder, WithoutG24ThePageSaysSo) {
   std::erase_if(m_.runs, [](const analysis::RunEntry& r) { return r.variant == "g24"; });
-  analysis::write_manifest(m_, (dir_ / "experiment.json").string());
+  write_manifest();
   const ReportOutput out = write_report(dir_.string());
   EXPECT_NE(slurp(out.html_path).find("No g24"), std::string::npos);
 }

@@ -8,9 +8,9 @@
 #include <span>
 #include <string>
 
-#include "world/world.hpp"
+#include "sim_backend/world/world.hpp"
 
-namespace bcnav::sim::testing {
+namespace bcnav::sim::test {
 
 inline Texture solid_texture(const std::string& name, const cv::Vec3b& rgb, double tile_m = 1.0) {
   TextureSpec spec;
@@ -114,4 +114,4 @@ inline std::uint64_t image_hash(std::span<const std::uint8_t> bytes) {
   return h;
 }
 
-}  // namespace bcnav::sim::testing
+}  // namespace bcnav::sim::test

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "sensor_test_worlds.hpp"
-#include "sensors/camera.hpp"
-#include "sensors/laser.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/sensors/camera.hpp"
+#include "sim_backend/sensors/laser.hpp"
+#include "sim_backend/world/world_loader.hpp"
+#include "tests/unit/sensors/sensor_test_worlds.hpp"
 
 namespace bcnav::sim {
 namespace {
@@ -38,7 +38,7 @@ TEST(BuiltinWorlds, LaserAndCameraFromEverySpawn) {
       }
       cam.render(w.spawns[s], img);
       cam.render(w.spawns[s], again);
-      EXPECT_EQ(testing::image_hash(img), testing::image_hash(again));
+      EXPECT_EQ(test::image_hash(img), test::image_hash(again));
       double sum = 0.0, sum2 = 0.0;
       for (std::uint8_t v : img) {
         sum += v;

@@ -8,22 +8,22 @@
 #include <optional>
 #include <vector>
 
-#include "sensor_test_worlds.hpp"
-#include "sensors/camera.hpp"
+#include "sim_backend/sensors/camera.hpp"
+#include "tests/unit/sensors/sensor_test_worlds.hpp"
 
 namespace bcnav::sim {
 namespace {
 
-using testing::add_box;
-using testing::add_cylinder;
-using testing::add_wall;
-using testing::empty_world;
-using testing::image_hash;
-using testing::kBlue;
-using testing::kGreen;
-using testing::kGrey;
-using testing::kRed;
-using testing::kYellow;
+using test::add_box;
+using test::add_cylinder;
+using test::add_wall;
+using test::empty_world;
+using test::image_hash;
+using test::kBlue;
+using test::kGreen;
+using test::kGrey;
+using test::kRed;
+using test::kYellow;
 
 struct Image {
   int w = 0;
@@ -212,7 +212,7 @@ TEST(Camera, FloorIsTexturedInWorldMetres) {
   const cv::Vec3b a{250, 250, 250};
   const cv::Vec3b b{10, 10, 10};
   // 2 m tile of 2x2 cells: 1 m squares, the cell at the tile's top-left corner is `a`.
-  w.textures.push_back(testing::checker_texture("checker", a, b, 2.0));
+  w.textures.push_back(test::checker_texture("checker", a, b, 2.0));
   w.floor_texture = static_cast<TextureId>(w.textures.size() - 1);
   const Pose2 pose{0.3, 0.4, 0.7};
   const Image img = render(w, cfg, pose);
@@ -290,8 +290,8 @@ TEST(Camera, PointLightsBrightenWhatFacesThem) {
 
 World textured_room() {
   World w = empty_world(2.5);
-  w.textures.push_back(testing::checker_texture("c1", {200, 180, 150}, {90, 60, 40}, 0.8));
-  w.textures.push_back(testing::checker_texture("c2", {30, 90, 160}, {220, 220, 230}, 0.5, 4));
+  w.textures.push_back(test::checker_texture("c1", {200, 180, 150}, {90, 60, 40}, 0.8));
+  w.textures.push_back(test::checker_texture("c2", {30, 90, 160}, {220, 220, 230}, 0.5, 4));
   const TextureId c1 = static_cast<TextureId>(w.textures.size() - 2);
   const TextureId c2 = c1 + 1;
   w.floor_texture = c2;

@@ -5,16 +5,16 @@
 #include <numbers>
 #include <vector>
 
-#include "sensor_test_worlds.hpp"
-#include "sensors/laser.hpp"
+#include "sim_backend/sensors/laser.hpp"
+#include "tests/unit/sensors/sensor_test_worlds.hpp"
 
 namespace bcnav::sim {
 namespace {
 
-using testing::add_box;
-using testing::add_wall;
-using testing::empty_world;
-using testing::square_room;
+using test::add_box;
+using test::add_wall;
+using test::empty_world;
+using test::square_room;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -111,7 +111,7 @@ TEST(Laser, ScanPlaneIgnoresLowObstacles) {
   World w = square_room(10.0);
   add_box(w, {2.0, 0.0}, {0.5, 0.5}, 0.2);  // below the 0.3 m plane
   add_box(w, {0.0, 2.0}, {0.5, 0.5}, 0.5);  // above it
-  testing::add_cylinder(w, {-2.0, 0.0}, 0.25, 1.0);
+  test::add_cylinder(w, {-2.0, 0.0}, 0.25, 1.0);
   const Outline o = make_outline(w);
   LaserConfig cfg;
   cfg.rays = 4;

@@ -5,16 +5,16 @@
 #include <numbers>
 #include <vector>
 
-#include "sensor_test_worlds.hpp"
-#include "world/outline.hpp"
+#include "sim_backend/world/outline.hpp"
+#include "tests/unit/sensors/sensor_test_worlds.hpp"
 
 namespace bcnav::sim {
 namespace {
 
-using testing::add_box;
-using testing::add_cylinder;
-using testing::add_wall;
-using testing::empty_world;
+using test::add_box;
+using test::add_cylinder;
+using test::add_wall;
+using test::empty_world;
 
 constexpr double kEps = 1e-9;
 
@@ -212,11 +212,11 @@ namespace {
 // A ray aimed exactly at a corner where two walls meet must not slip between them: with
 // rounding, one wall can see the crossing at s = -1e-17 and the other at s = 1 + 1e-17.
 TEST(OutlineRayCast, RaysIntoCornersDoNotLeak) {
-  World w = testing::empty_world();
-  testing::add_wall(w, {0.0, 0.0}, {12.0, 0.0});
-  testing::add_wall(w, {12.0, 0.0}, {12.0, 10.0});
-  testing::add_wall(w, {12.0, 10.0}, {0.0, 10.0});
-  testing::add_wall(w, {0.0, 10.0}, {0.0, 0.0});
+  World w = test::empty_world();
+  test::add_wall(w, {0.0, 0.0}, {12.0, 0.0});
+  test::add_wall(w, {12.0, 0.0}, {12.0, 10.0});
+  test::add_wall(w, {12.0, 10.0}, {0.0, 10.0});
+  test::add_wall(w, {0.0, 10.0}, {0.0, 0.0});
   const Outline o = make_outline(w);
   const double s = std::sqrt(0.5);
   for (double p : {0.3, 1.2, 1.5, 2.7, 4.4}) {

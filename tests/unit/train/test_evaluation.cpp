@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "train/evaluation.hpp"
+#include "tools/train/evaluation.hpp"
 
 namespace bcnav::tools::train {
 namespace {
@@ -24,8 +24,8 @@ SampleSet two_frames() {
 TEST(Evaluation, MeasuresMatchTheirDefinitions) {
   const SampleSet set = two_frames();
   const std::vector<int> idx = {0, 1};
-  std::vector<float> pred(16, 0.5f);                 // frame 0: cell 0 off by 0.5
-  std::fill(pred.begin() + 8, pred.end(), 0.1f);     // frame 1: every cell off by 0.1
+  std::vector<float> pred(16, 0.5f);              // frame 0: cell 0 off by 0.5
+  std::fill(pred.begin() + 8, pred.end(), 0.1f);  // frame 1: every cell off by 0.1
   const std::vector<float> means = label_means(set, idx);
   ASSERT_EQ(means.size(), 8u);
   EXPECT_FLOAT_EQ(means[0], 0.5f);

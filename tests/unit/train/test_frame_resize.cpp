@@ -5,7 +5,7 @@
 #include <numeric>
 #include <vector>
 
-#include "train/frame_resize.hpp"
+#include "tools/train/frame_resize.hpp"
 
 namespace bcnav::tools::train {
 namespace {

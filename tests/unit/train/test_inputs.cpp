@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "analysis/manifest.hpp"
-#include "support/temp_files.hpp"
-#include "train/input_error.hpp"
-#include "train/inputs.hpp"
+#include "tests/support/temp_files.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/train/input_error.hpp"
+#include "tools/train/inputs.hpp"
 
 namespace bcnav::tools::train {
 namespace {

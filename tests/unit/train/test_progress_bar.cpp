@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "train/progress_bar.hpp"
+#include "tools/train/progress_bar.hpp"
 
 namespace bcnav::tools::train {
 namespace {

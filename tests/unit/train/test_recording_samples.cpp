@@ -6,22 +6,23 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cells/labels.hpp"
-#include "support/temp_files.hpp"
-#include "train/input_error.hpp"
-#include "train/recording_samples.hpp"
-#include "unit/train/synthetic_recording.hpp"
+#include "firmware_like/cells/labels.hpp"
+#include "tests/support/synthetic_run.hpp"
+#include "tests/support/temp_files.hpp"
+#include "tests/unit/train/synthetic_recording.hpp"
+#include "tools/train/input_error.hpp"
+#include "tools/train/recording_samples.hpp"
 
 namespace bcnav::tools::train {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::constant_image;
-using testing::SyntheticRecording;
-using testing::sweeping_ranges;
+using bcnav::test::McapRun;
+using test::constant_image;
+using test::sweeping_ranges;
 
 std::string path_for(const std::string& name) {
-  const std::string dir = test::temp_path("recording_samples");
+  const std::string dir = bcnav::test::temp_path("recording_samples");
   fs::create_directories(dir);
   return dir + "/" + name;
 }
@@ -30,19 +31,24 @@ std::vector<float> expected_labels(const fw::cells::LabelConfig& config,
                                    const std::vector<float>& ranges, double x, double y,
                                    double yaw) {
   std::vector<float> out(static_cast<std::size_t>(fw::cells::cell_count(config.kind)));
-  const fw::cells::ScanView view{ranges, 0.0f,
-                                 static_cast<float>(2.0 * std::numbers::pi / static_cast<double>(ranges.size())), 10.0f};
+  const fw::cells::ScanView view{
+      ranges, 0.0f, static_cast<float>(2.0 * std::numbers::pi / static_cast<double>(ranges.size())),
+      10.0f};
   EXPECT_TRUE(fw::cells::compute_labels(config, view, x, y, yaw, out));
   return out;
 }
 
-double pose_x(int k) { return 1.0 + 0.01 * k; }
-double pose_yaw(int k) { return 0.05 * k; }
+double pose_x(int k) {
+  return 1.0 + 0.01 * k;
+}
+double pose_yaw(int k) {
+  return 0.05 * k;
+}
 
 // Lockstep at 20 Hz for `seconds`: scan and pose every tick, a camera frame every other tick
 // (10 Hz) whose grey level is the tick number.
 void write_lockstep(const std::string& path, double seconds, int side = 16) {
-  SyntheticRecording r(path);
+  McapRun r(path, mcap::Compression::kZstd);
   const int ticks = static_cast<int>(std::lround(seconds * 20));
   for (int k = 0; k < ticks; ++k) {
     const double t = 0.05 * k;
@@ -56,8 +62,8 @@ void write_lockstep(const std::string& path, double seconds, int side = 16) {
 TEST(RecordingSamples, LabelsAreComputeLabelsOfTheSameTick) {
   const std::string path = path_for("lockstep.mcap");
   write_lockstep(path, 2.0);
-  for (const auto kind : {fw::cells::CellKind::kB8, fw::cells::CellKind::kB24,
-                          fw::cells::CellKind::kHd12}) {
+  for (const auto kind :
+       {fw::cells::CellKind::kB8, fw::cells::CellKind::kB24, fw::cells::CellKind::kHd12}) {
     SampleOptions options;
     options.labels.kind = kind;
     options.labels.sampling = fw::cells::RangeSampling::kSectorMin;
@@ -85,7 +91,7 @@ TEST(RecordingSamples, UsesTheNewestScanAndPoseAtOrBeforeTheFrame) {
   // Real-time style: frames 20 ms after a scan and 30 ms before the next one.
   const std::string path = path_for("realtime.mcap");
   {
-    SyntheticRecording r(path);
+    McapRun r(path, mcap::Compression::kZstd);
     for (int k = 0; k < 10; ++k) {
       r.scan(0.05 * k, sweeping_ranges(k));
       r.pose(0.05 * k, pose_x(k), 2.0, pose_yaw(k));
@@ -101,7 +107,8 @@ TEST(RecordingSamples, UsesTheNewestScanAndPoseAtOrBeforeTheFrame) {
   const int ticks[3] = {0, 2, 9};
   for (std::size_t i = 0; i < 3; ++i) {
     const int k = ticks[i];
-    const auto want = expected_labels(options.labels, sweeping_ranges(k), pose_x(k), 2.0, pose_yaw(k));
+    const auto want =
+        expected_labels(options.labels, sweeping_ranges(k), pose_x(k), 2.0, pose_yaw(k));
     for (std::size_t c = 0; c < 8; ++c) ASSERT_EQ(set.labels(i)[c], want[c]) << i << " " << c;
   }
 }
@@ -109,7 +116,7 @@ TEST(RecordingSamples, UsesTheNewestScanAndPoseAtOrBeforeTheFrame) {
 TEST(RecordingSamples, FramesWithoutInputsOrWithStaleOnesAreLeftOutAndCounted) {
   const std::string path = path_for("gaps.mcap");
   {
-    SyntheticRecording r(path);
+    McapRun r(path, mcap::Compression::kZstd);
     r.camera(0.0, 16, 16, constant_image(16, 1, 1, 1));  // before any scan
     for (int k = 1; k <= 4; ++k) {
       r.scan(0.05 * k, sweeping_ranges(k));
@@ -147,7 +154,8 @@ TEST(RecordingSamples, FrameRateKeepsAtMostThatManyFramesPerSimulatedSecond) {
   }
   for (int second = 0; second < 3; ++second) {
     int n = 0;
-    for (std::size_t i = 0; i < set.size(); ++i) n += set.t_s(i) >= second && set.t_s(i) < second + 1;
+    for (std::size_t i = 0; i < set.size(); ++i)
+      n += set.t_s(i) >= second && set.t_s(i) < second + 1;
     EXPECT_LE(n, 2) << "second " << second;
   }
   options.frame_rate_hz = 3.0;  // not a divisor of 10 Hz: frames 0.4 s apart
@@ -177,15 +185,16 @@ TEST(RecordingSamples, ChecksItsLabelsAgainstTheControllersRecordedTargets) {
   const std::string path = path_for("targets.mcap");
   fw::cells::LabelConfig config;
   {
-    SyntheticRecording r(path);
+    McapRun r(path, mcap::Compression::kZstd);
     for (int k = 0; k < 4; ++k) {
       const double t = 0.05 * k;
       r.scan(t, sweeping_ranges(k));
       r.pose(t, pose_x(k), 2.0, pose_yaw(k));
       r.camera(t, 16, 16, constant_image(16, 9, 9, 9));
-      std::vector<float> target = expected_labels(config, sweeping_ranges(k), pose_x(k), 2.0, pose_yaw(k));
+      std::vector<float> target =
+          expected_labels(config, sweeping_ranges(k), pose_x(k), 2.0, pose_yaw(k));
       if (k == 3) target[5] += 0.1f;  // one frame the controller labelled otherwise
-      r.activations(t, msg::CELLS_B8, target);
+      r.activations(t, msg::CELLS_B8, std::vector<float>(target.size()), target, 0);
     }
   }
   SampleSet set(16, 8);
@@ -216,7 +225,7 @@ TEST(RecordingSamples, RefusesMissingAndNonMcapFiles) {
 TEST(RecordingSamples, RefusesADamagedFileNamingTheOffsetUnlessAllowed) {
   const std::string path = path_for("damaged.mcap");
   {
-    SyntheticRecording r(path, mcap::Compression::kNone);
+    McapRun r(path, mcap::Compression::kNone);
     for (int k = 0; k < 40; ++k) {
       r.scan(0.05 * k, sweeping_ranges(k));
       r.pose(0.05 * k, 1.0, 1.0, 0.0);
@@ -244,7 +253,7 @@ TEST(RecordingSamples, RefusesADamagedFileNamingTheOffsetUnlessAllowed) {
 TEST(RecordingSamples, RefusesRecordingsWithoutCameraScanOrPose) {
   const std::string no_camera = path_for("no_camera.mcap");
   {
-    SyntheticRecording r(no_camera);
+    McapRun r(no_camera, mcap::Compression::kZstd);
     r.scan(0, sweeping_ranges(0));
     r.pose(0, 1, 1, 0);
     r.tick(0);
@@ -254,7 +263,7 @@ TEST(RecordingSamples, RefusesRecordingsWithoutCameraScanOrPose) {
   EXPECT_NE(e.find("bcnav/scan"), std::string::npos) << e << " (lists the topics it has)";
   const std::string no_scan = path_for("no_scan.mcap");
   {
-    SyntheticRecording r(no_scan);
+    McapRun r(no_scan, mcap::Compression::kZstd);
     r.pose(0, 1, 1, 0);
     r.camera(0, 16, 16, constant_image(16, 1, 1, 1));
   }
@@ -265,7 +274,7 @@ TEST(RecordingSamples, RefusesRecordingsWithoutCameraScanOrPose) {
 TEST(RecordingSamples, RefusesFramesThatCannotBeResizedToTheInput) {
   const std::string path = path_for("odd_size.mcap");
   {
-    SyntheticRecording r(path);
+    McapRun r(path, mcap::Compression::kZstd);
     r.scan(0, sweeping_ranges(0));
     r.pose(0, 1, 1, 0);
     r.camera(0, 24, 24, constant_image(24, 1, 1, 1));
@@ -277,7 +286,7 @@ TEST(RecordingSamples, RefusesFramesThatCannotBeResizedToTheInput) {
   // Mono frames: the network takes RGB8.
   const std::string mono = path_for("mono.mcap");
   {
-    SyntheticRecording r(mono);
+    McapRun r(mono, mcap::Compression::kZstd);
     r.scan(0, sweeping_ranges(0));
     r.pose(0, 1, 1, 0);
     r.camera(0, 16, 16, constant_image(16, 1, 1, 1), msg::ENCODING_MONO8);

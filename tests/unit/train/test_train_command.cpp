@@ -11,23 +11,24 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "nn/convnet/convnet.hpp"
-#include "support/temp_files.hpp"
-#include "train/commands.hpp"
-#include "unit/train/synthetic_recording.hpp"
+#include "firmware_like/nn/convnet/convnet.hpp"
+#include "tests/support/synthetic_run.hpp"
+#include "tests/support/temp_files.hpp"
+#include "tests/unit/train/synthetic_recording.hpp"
+#include "tools/train/commands.hpp"
 
 namespace bcnav::tools::train {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::constant_image;
-using testing::SyntheticRecording;
-using testing::sweeping_ranges;
+using bcnav::test::McapRun;
+using test::constant_image;
+using test::sweeping_ranges;
 
 // A world's run: 10 s lockstep at 20 Hz, 16 x 16 frames at 10 Hz whose brightness says how far
 // the wall ahead is (what the network can learn), tinted per world (what it should ignore).
 void write_world(const std::string& path, int world) {
-  SyntheticRecording r(path);
+  McapRun r(path, mcap::Compression::kZstd);
   for (int k = 0; k < 200; ++k) {
     const double t = 0.05 * k;
     const std::vector<float> ranges = sweeping_ranges(k + 17 * world);
@@ -36,8 +37,9 @@ void write_world(const std::string& path, int world) {
     if (k % 2 == 0) {
       const double near = std::clamp((4.5 - ranges[0]) / 4.0, 0.0, 1.0);
       const auto v = static_cast<std::uint8_t>(std::lround(30 + 200 * near));
-      r.camera(t, 16, 16, constant_image(16, v, static_cast<std::uint8_t>(v / 2 + 20 * world),
-                                         static_cast<std::uint8_t>(255 - v)));
+      r.camera(t, 16, 16,
+               constant_image(16, v, static_cast<std::uint8_t>(v / 2 + 20 * world),
+                              static_cast<std::uint8_t>(255 - v)));
     }
     r.tick(t);
   }
@@ -74,7 +76,7 @@ CommandResult run(std::vector<std::string> args) {
 class TrainCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = test::temp_path("train_command");
+    dir_ = bcnav::test::temp_path("train_command");
     fs::create_directories(dir_);
     for (int w = 1; w <= 3; ++w) write_world(world(w), w);
   }
@@ -90,9 +92,9 @@ nlohmann::json read_json(const std::string& path) {
 
 TEST_F(TrainCommand, TrainsTwoEpochsTheLossFallsAndTheOutputsLoad) {
   const std::string out = dir_ + "/out";
-  const CommandResult r = run({"--net-input", "16", "--epochs", "2", "--batch", "8", "--lr", "0.003",
-                     "--val-worlds", "w3", "--augment", "flip=0.5", "--out", out, world(1),
-                     world(2), world(3)});
+  const CommandResult r =
+      run({"--net-input", "16", "--epochs", "2", "--batch", "8", "--lr", "0.003", "--val-worlds",
+           "w3", "--augment", "flip=0.5", "--out", out, world(1), world(2), world(3)});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("epoch 1/2"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("epoch 2/2"), std::string::npos) << r.out;
@@ -131,21 +133,23 @@ TEST_F(TrainCommand, TrainsTwoEpochsTheLossFallsAndTheOutputsLoad) {
 
   // eval of the final weights on the held-out world, with the training labels' means: the
   // training's last validation, number for number.
-  const CommandResult e = run({"eval", "--weights", out + "/weights.bcnw", "--net-input", "16", "--json",
-                     dir_ + "/eval.json", "--means-from", out + "/summary.json", world(3)});
+  const CommandResult e =
+      run({"eval", "--weights", out + "/weights.bcnw", "--net-input", "16", "--json",
+           dir_ + "/eval.json", "--means-from", out + "/summary.json", world(3)});
   ASSERT_EQ(e.code, 0) << e.err;
   EXPECT_NE(e.out.find("w3"), std::string::npos) << e.out;
   const nlohmann::json j = read_json(dir_ + "/eval.json");
   EXPECT_EQ(j["all"]["frames"], 100);
-  for (const char* key : {"mse", "front_mse", "cell0_mse", "mean_baseline_mse",
-                          "blocked_ahead_right"}) {
+  for (const char* key :
+       {"mse", "front_mse", "cell0_mse", "mean_baseline_mse", "blocked_ahead_right"}) {
     EXPECT_DOUBLE_EQ(j["all"][key].get<double>(), s["final"]["val"][key].get<double>()) << key;
   }
   EXPECT_EQ(j["per_world"]["w3"]["frames"], 100);
   // The input size comes from the weights file when --net-input is not given.
   EXPECT_EQ(run({"eval", "--weights", out + "/weights.bcnw", world(3)}).code, 0);
   // A weights file of other cells is refused.
-  const CommandResult cells = run({"eval", "--weights", out + "/weights.bcnw", "--cells", "b12", world(3)});
+  const CommandResult cells =
+      run({"eval", "--weights", out + "/weights.bcnw", "--cells", "b12", world(3)});
   EXPECT_EQ(cells.code, 2);
   EXPECT_NE(cells.err.find("8 outputs"), std::string::npos) << cells.err;
 }
@@ -159,8 +163,7 @@ TEST_F(TrainCommand, BadInputIsExitCode2WithWhatWasWrong) {
   const std::string out = dir_ + "/bad_out";
   const std::string missing = dir_ + "/missing.mcap";
   expect_bad_input(run({"--net-input", "16", "--out", out, missing}), missing);
-  expect_bad_input(run({"--net-input", "16", "--out", out, "--val-worlds", "w9", world(1)}),
-                   "w9");
+  expect_bad_input(run({"--net-input", "16", "--out", out, "--val-worlds", "w9", world(1)}), "w9");
   expect_bad_input(run({"--out", out, world(1)}), "cannot be area-averaged");  // 16 px < 64
   expect_bad_input(run({"--net-input", "16", "--out", out, "--val-worlds", "w1", world(1)}),
                    "no training samples");
@@ -173,7 +176,7 @@ TEST_F(TrainCommand, BadInputIsExitCode2WithWhatWasWrong) {
 
   const std::string late_scans = dir_ + "/late_scans.mcap";  // every frame before any scan
   {
-    SyntheticRecording r(late_scans);
+    McapRun r(late_scans, mcap::Compression::kZstd);
     for (int k = 0; k < 5; ++k) r.camera(0.1 * k, 16, 16, constant_image(16, 1, 2, 3));
     r.scan(1.0, sweeping_ranges(0));
     r.pose(1.0, 1, 1, 0);
@@ -182,7 +185,7 @@ TEST_F(TrainCommand, BadInputIsExitCode2WithWhatWasWrong) {
 
   const std::string no_camera = dir_ + "/no_camera.mcap";
   {
-    SyntheticRecording r(no_camera);
+    McapRun r(no_camera, mcap::Compression::kZstd);
     r.scan(0, sweeping_ranges(0));
     r.pose(0, 1, 1, 0);
   }

@@ -4,8 +4,8 @@
 
 #include <set>
 
-#include "train/input_error.hpp"
-#include "train/world_split.hpp"
+#include "tools/train/input_error.hpp"
+#include "tools/train/world_split.hpp"
 
 namespace bcnav::tools::train {
 namespace {
@@ -26,11 +26,13 @@ SampleSet four_worlds() {
 void expect_no_leak(const SampleSet& set, const WorldSplit& split) {
   const std::set<std::string> held(split.val_worlds.begin(), split.val_worlds.end());
   for (const int i : split.train) {
-    EXPECT_FALSE(held.contains(set.worlds()[static_cast<std::size_t>(set.world(static_cast<std::size_t>(i)))]))
+    EXPECT_FALSE(held.contains(
+        set.worlds()[static_cast<std::size_t>(set.world(static_cast<std::size_t>(i)))]))
         << "training sample " << i << " is from a validation world";
   }
   for (const int i : split.val) {
-    EXPECT_TRUE(held.contains(set.worlds()[static_cast<std::size_t>(set.world(static_cast<std::size_t>(i)))]));
+    EXPECT_TRUE(held.contains(
+        set.worlds()[static_cast<std::size_t>(set.world(static_cast<std::size_t>(i)))]));
   }
   EXPECT_EQ(split.train.size() + split.val.size(), set.size());
   std::set<int> all(split.train.begin(), split.train.end());

@@ -1,7 +1,10 @@
-# World model: loader, textures, built-in worlds, top-down map.
+# World model: loader, textures and their sampling, built-in worlds, top-down map.
 bcnav_gtest(test_world_loader LABEL unit
-  SOURCES test_world_loader.cpp test_textures.cpp test_builtin_worlds.cpp test_top_down_map.cpp
+  SOURCES test_world_loader.cpp test_textures.cpp test_texture_sampling.cpp test_builtin_worlds.cpp
+          test_top_down_map.cpp
   LIBS bcnav_sim_world)
+# The strict YAML field reader under the loader, on its own.
+bcnav_gtest(test_yaml_fields LABEL unit SOURCES test_yaml_fields.cpp LIBS bcnav_sim_world)
 # The world generator: 50 generated worlds, made once for all its tests (one process), checked
 # with the loader, the rules of the built-in worlds and the camera.
 bcnav_gtest(test_world_generator LABEL unit ONE_PROCESS

@@ -9,8 +9,8 @@
 #include <tuple>
 #include <vector>
 
-#include "world/outline.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/world/outline.hpp"
+#include "sim_backend/world/world_loader.hpp"
 
 namespace bcnav::sim {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "world/texture.hpp"
+#include "sim_backend/world/texture.hpp"
 
 namespace bcnav::sim {
 namespace {

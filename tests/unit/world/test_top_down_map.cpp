@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "world/top_down_map.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/world/top_down_map.hpp"
+#include "sim_backend/world/world_loader.hpp"
 
 namespace bcnav::sim {
 namespace {

@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "sensors/camera.hpp"
-#include "world/generated_world_files.hpp"
-#include "world/generator_rng.hpp"
-#include "world/outline.hpp"
-#include "world/world_generator.hpp"
-#include "world/world_loader.hpp"
-#include "world_test_util.hpp"
+#include "sim_backend/sensors/camera.hpp"
+#include "sim_backend/world/generated_world_files.hpp"
+#include "sim_backend/world/generator_rng.hpp"
+#include "sim_backend/world/outline.hpp"
+#include "sim_backend/world/world_generator.hpp"
+#include "sim_backend/world/world_loader.hpp"
+#include "tests/unit/world/world_test_util.hpp"
 
 namespace bcnav::sim {
 namespace {
@@ -99,7 +99,8 @@ TEST(WorldGenerator, FiftySeedsLoadCleanlyAsTrainingWorlds) {
       EXPECT_LE(w.lighting.ambient[c], 0.6 + 1e-9) << w.name;
     }
     for (const PointLight& l : w.lighting.lights) {
-      EXPECT_LE(l.position.z(), w.ceiling_height - 0.1 + 1e-9) << w.name << ": light not under the ceiling";
+      EXPECT_LE(l.position.z(), w.ceiling_height - 0.1 + 1e-9)
+          << w.name << ": light not under the ceiling";
       EXPECT_GE(l.position.z(), w.ceiling_height - 0.3 - 1e-9) << w.name;
       EXPECT_TRUE(l.position.x() > b[0] && l.position.x() < b[2] && l.position.y() > b[1] &&
                   l.position.y() < b[3])
@@ -216,8 +217,7 @@ TEST(WorldGenerator, BadNameOrConfigIsRefused) {
   EXPECT_THROW(generate_world(wide, 1, "w"), std::invalid_argument);
   test::TempDir dir;
   EXPECT_THROW(write_generated_worlds({}, 1, -1, dir.path().string()), std::invalid_argument);
-  EXPECT_THROW(write_generated_worlds({}, 1, 1, dir.path().string(), "a/b"),
-               std::invalid_argument);
+  EXPECT_THROW(write_generated_worlds({}, 1, 1, dir.path().string(), "a/b"), std::invalid_argument);
 }
 
 // Mean wall colours over the 50 worlds reach both dark (< 60) and light (> 200) in every
@@ -260,8 +260,8 @@ TEST(WorldGenerator, AvoidsTheColoursAsked) {
     for (const Texture& t : w.textures) {
       for (const cv::Vec3b& c : t.spec().colors) {
         for (const cv::Vec3b& a : config.avoid_colors) {
-          const int d = std::max({std::abs(c[0] - a[0]), std::abs(c[1] - a[1]),
-                                  std::abs(c[2] - a[2])});
+          const int d =
+              std::max({std::abs(c[0] - a[0]), std::abs(c[1] - a[1]), std::abs(c[2] - a[2])});
           EXPECT_GT(d, config.avoid_color_tolerance) << "seed " << seed;
         }
       }

@@ -9,8 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "unit/world/world_test_util.hpp"
-#include "world/world_loader.hpp"
+#include "sim_backend/world/world_loader.hpp"
+#include "tests/unit/world/world_test_util.hpp"
 
 namespace bcnav::sim {
 namespace {

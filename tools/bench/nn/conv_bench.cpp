@@ -1,4 +1,4 @@
-#include "conv_bench.hpp"
+#include "tools/bench/nn/conv_bench.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -7,26 +7,14 @@
 #include <stdexcept>
 #include <string>
 
-#include "nn/convnet/conv_kernels.hpp"
-#include "nn/convnet/convnet.hpp"
-#include "timing.hpp"
+#include "firmware_like/nn/convnet/conv_kernels.hpp"
+#include "firmware_like/nn/convnet/convnet.hpp"
+#include "tools/bench/nn/timing.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 namespace {
 
 namespace nn = fw::nn;
-
-template <class F>
-Timing timed(int warmup, int reps, F&& f) {
-  const Stats s = time_ms(warmup, reps, std::forward<F>(f));
-  Timing r;
-  r.measured = reps > 0;
-  r.reps = reps;
-  r.median_ms = s.median;
-  r.min_ms = s.min;
-  r.max_ms = s.max;
-  return r;
-}
 
 std::vector<float> random_floats(std::size_t n, std::mt19937& rng) {
   std::uniform_real_distribution<float> d(-1.0f, 1.0f);
@@ -128,4 +116,4 @@ ConvRun run_convnet(const ConvBenchOptions& o) {
   return r;
 }
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -6,9 +6,9 @@
 
 #include <vector>
 
-#include "results.hpp"
+#include "tools/bench/nn/results.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 
 struct ConvBenchOptions {
   std::vector<int> batches{1, 8, 32};
@@ -20,4 +20,4 @@ struct ConvBenchOptions {
 // The built-in ConvNet, conv_arch(8).
 ConvRun run_convnet(const ConvBenchOptions& options);
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -1,10 +1,10 @@
-#include "conv_report.hpp"
+#include "tools/bench/nn/conv_report.hpp"
 
 #include <string>
 
-#include "report_format.hpp"
+#include "tools/bench/nn/report_format.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 namespace {
 
 using fmt::fixed;
@@ -265,4 +265,4 @@ void json_conv(std::FILE* f, const BenchResults& r) {
   std::fprintf(f, "\n  ]\n");
 }
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -5,9 +5,9 @@
 
 #include <cstdio>
 
-#include "results.hpp"
+#include "tools/bench/nn/results.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 
 void print_conv_runs(std::FILE* out, const BenchResults& r);
 void print_conv_peers(std::FILE* out, const BenchResults& r);
@@ -15,4 +15,4 @@ void print_conv_peers(std::FILE* out, const BenchResults& r);
 // write_json.
 void json_conv(std::FILE* f, const BenchResults& r);
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -16,9 +16,9 @@
 
 #include <array>
 
-#include "nn/convnet/convnet_arch.hpp"
+#include "firmware_like/nn/convnet/convnet_arch.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 
 struct ConvWorkModel {
   std::array<double, fw::nn::kMaxConvLayers> conv_macs{};  // per layer, one sample
@@ -48,4 +48,4 @@ struct ConvWorkModel {
 static_assert(ConvWorkModel::of(fw::nn::conv_arch(8)).forward_macs ==
               884736.0 + 2359296.0 + 1179648.0 + 589824.0 + 294912.0 + 32768.0 + 512.0);
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

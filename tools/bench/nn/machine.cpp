@@ -1,4 +1,4 @@
-#include "machine.hpp"
+#include "tools/bench/nn/machine.hpp"
 
 #include <algorithm>
 #include <barrier>
@@ -18,7 +18,7 @@
 #define BCNAV_BENCH_X86 0
 #endif
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -347,4 +347,4 @@ MachineInfo measure_machine(bool quick) {
   return m;
 }
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

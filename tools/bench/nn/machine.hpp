@@ -11,7 +11,7 @@
 
 #include <string>
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 
 struct Peak {
   bool available = false;
@@ -40,4 +40,4 @@ struct MachineInfo {
 // Runs the measurements (about 2-3 s). `quick` shortens them (for tests and --reps 1).
 MachineInfo measure_machine(bool quick);
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

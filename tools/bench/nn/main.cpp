@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "conv_bench.hpp"
-#include "conv_report.hpp"
-#include "machine.hpp"
-#include "nn/cpu_features.hpp"
-#include "nn_bench.hpp"
-#include "peers.hpp"
-#include "report.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
+#include "tools/bench/nn/conv_bench.hpp"
+#include "tools/bench/nn/conv_report.hpp"
+#include "tools/bench/nn/machine.hpp"
+#include "tools/bench/nn/nn_bench.hpp"
+#include "tools/bench/nn/peers.hpp"
+#include "tools/bench/nn/report.hpp"
 
 namespace {
 
@@ -74,7 +74,7 @@ struct NnOptions {
 };
 
 int run_nn(const NnOptions& o) {
-  using namespace bcnav::bench;
+  using namespace bcnav::tools::bench;
   // Cap the network's ISA before any network (or NetworkOptions) exists.
   if (!o.isa.empty()) setenv("BCNAV_NN_ISA", o.isa.c_str(), 1);
 
@@ -217,7 +217,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   std::string variants_help = "libtorch variants: all, or a comma list of";
-  for (const auto& v : bcnav::bench::torch_variants()) variants_help += " " + v.name;
+  for (const auto& v : bcnav::tools::bench::torch_variants()) variants_help += " " + v.name;
   nn->add_option("--torch-variants", o.torch_variants, variants_help)->capture_default_str();
   nn->add_option("--conv-torch-variants", o.conv_torch_variants,
                  "the libtorch variants of the conv peer (same names), comma list or all")

@@ -1,4 +1,4 @@
-#include "nn_bench.hpp"
+#include "tools/bench/nn/nn_bench.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,25 +8,13 @@
 #include <stdexcept>
 #include <vector>
 
-#include "nn/network.hpp"
-#include "timing.hpp"
+#include "firmware_like/nn/network.hpp"
+#include "tools/bench/nn/timing.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 namespace {
 
 namespace nn = fw::nn;
-
-template <class F>
-Timing time_op(int warmup, int reps, F&& f) {
-  const Stats s = time_ms(warmup, reps, std::forward<F>(f));
-  Timing r;
-  r.measured = reps > 0;
-  r.reps = reps;
-  r.median_ms = s.median;
-  r.min_ms = s.min;
-  r.max_ms = s.max;
-  return r;
-}
 
 std::string shape_of(const nn::Arch& a) {
   std::string s = std::to_string(a.in_h) + "x" + std::to_string(a.in_w) + "x" +
@@ -64,13 +52,13 @@ NetRun run_arch(const char* config, const char* arch_name, int threads, int warm
 
   // The float forward passes also calibrate the int8 activation ranges, so the refresh and the
   // int8 forward after them work on a calibrated copy.
-  r.forward = time_op(warmup, reps, [&] { net->forward(rgb, out); });
+  r.forward = timed(warmup, reps, [&] { net->forward(rgb, out); });
   net->refresh_int8();
-  r.forward_int8 = time_op(warmup, reps, [&] { net->forward_int8(rgb, out); });
-  r.train_step = time_op(warmup, reps, [&] { (void)net->train_step(rgb, target); });
+  r.forward_int8 = timed(warmup, reps, [&] { net->forward_int8(rgb, out); });
+  r.train_step = timed(warmup, reps, [&] { (void)net->train_step(rgb, target); });
   // After a training step, as in the learner: the refresh reuses the per-row abs-max of dense1
   // that the fused update computed, so it is one streaming pass over the float weights.
-  r.refresh_int8 = time_op(warmup, reps, [&] { net->refresh_int8(); });
+  r.refresh_int8 = timed(warmup, reps, [&] { net->refresh_int8(); });
   return r;
 }
 
@@ -86,4 +74,4 @@ NetRun run_network(const std::string& config, int threads, int warmup, int reps)
   throw std::invalid_argument("unknown configuration: " + config);
 }
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "results.hpp"
+#include "tools/bench/nn/results.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 
 // config: "paper" | "authors" | "small" (all with d = 8 outputs).
 NetRun run_network(const std::string& config, int threads, int warmup, int reps);
@@ -14,4 +14,4 @@ NetRun run_network(const std::string& config, int threads, int warmup, int reps)
 // Known configuration names, in the order "all" runs them.
 inline constexpr const char* kConfigs[] = {"paper", "authors", "small"};
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "timing.hpp"
+#include "tools/bench/nn/timing.hpp"
 
-namespace bcnav::bench::peer {
+namespace bcnav::tools::bench::peer {
 
 // The paper's network (nn/arch.hpp paper_arch(d)): 256x256x3 input, conv3x3 valid 32 + ReLU +
 // maxpool 2x2, conv3x3 valid 32 + ReLU + maxpool 2x2, flatten, dense 128 + ReLU, dense d,
@@ -95,4 +95,4 @@ inline void emit_environment() {
   emit("ld_preload", pre && *pre ? pre : "-");
 }
 
-}  // namespace bcnav::bench::peer
+}  // namespace bcnav::tools::bench::peer

@@ -10,11 +10,11 @@
 #include <opencv2/dnn.hpp>
 #include <string>
 
-#include "peer_common.hpp"
+#include "tools/bench/nn/peer_common.hpp"
 
 namespace {
 
-using bcnav::bench::peer::Shape;
+using bcnav::tools::bench::peer::Shape;
 
 cv::Mat random_blob(const std::vector<int>& dims, float scale, cv::RNG& rng) {
   cv::Mat m(static_cast<int>(dims.size()), dims.data(), CV_32F);
@@ -71,7 +71,7 @@ void add_dense(cv::dnn::Net& net, const std::string& name, int in, int out, cv::
 }  // namespace
 
 int main(int argc, char** argv) {
-  namespace pr = bcnav::bench::peer;
+  namespace pr = bcnav::tools::bench::peer;
   const int reps = pr::arg_int(argc, argv, "--reps", 20);
   const int warmup = pr::arg_int(argc, argv, "--warmup", 3);
   Shape s;

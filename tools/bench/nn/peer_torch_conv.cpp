@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "peer_common.hpp"
+#include "tools/bench/nn/peer_common.hpp"
 
 int main(int argc, char** argv) {
-  namespace pr = bcnav::bench::peer;
+  namespace pr = bcnav::tools::bench::peer;
   const int reps = pr::arg_int(argc, argv, "--reps", 20);
   const int warmup = pr::arg_int(argc, argv, "--warmup", 3);
   const int in = pr::arg_int(argc, argv, "--in", 64);

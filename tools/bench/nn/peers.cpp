@@ -1,4 +1,4 @@
-#include "peers.hpp"
+#include "tools/bench/nn/peers.hpp"
 
 #include <unistd.h>
 
@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "nn/convnet/convnet_arch.hpp"
+#include "firmware_like/nn/convnet/convnet_arch.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 namespace {
 
 #ifdef BCNAV_PEERS_BUILT
@@ -260,4 +260,4 @@ std::vector<PeerRun> run_conv_peers(const ConvPeerOptions& o) {
   return out;
 }
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "results.hpp"
+#include "tools/bench/nn/results.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 
 struct PeerOptions {
   int warmup = 2;
@@ -47,4 +47,4 @@ struct ConvPeerOptions {
 // bcnav-bench-peer-torch-conv once per variant and thread count, on conv_arch(8)'s shape.
 std::vector<PeerRun> run_conv_peers(const ConvPeerOptions& options);
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -1,12 +1,12 @@
-#include "report.hpp"
+#include "tools/bench/nn/report.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "conv_report.hpp"
-#include "report_format.hpp"
+#include "tools/bench/nn/conv_report.hpp"
+#include "tools/bench/nn/report_format.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 namespace {
 
 using fmt::blas_kind;
@@ -285,4 +285,4 @@ bool write_json(const std::string& path, const BenchResults& r) {
   return std::fclose(f) == 0;
 }
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

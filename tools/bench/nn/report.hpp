@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <string>
 
-#include "results.hpp"
+#include "tools/bench/nn/results.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 
 void print_machine(std::FILE* out, const MachineInfo& m);
 void print_runs(std::FILE* out, const BenchResults& r);
@@ -14,4 +14,4 @@ void print_peers(std::FILE* out, const BenchResults& r);
 // Returns false if the file could not be written.
 bool write_json(const std::string& path, const BenchResults& r);
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <string>
 
-#include "results.hpp"
+#include "tools/bench/nn/results.hpp"
 
-namespace bcnav::bench::fmt {
+namespace bcnav::tools::bench::fmt {
 
 inline std::string pct(double x) {
   if (!(x > 0) || !std::isfinite(x)) return "-";
@@ -73,4 +73,4 @@ inline std::string malloc_kind(const std::string& malloc) {
   return malloc.find("jemalloc") != std::string::npos ? "jemalloc" : malloc;
 }
 
-}  // namespace bcnav::bench::fmt
+}  // namespace bcnav::tools::bench::fmt

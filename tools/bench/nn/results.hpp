@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "conv_work_model.hpp"
-#include "machine.hpp"
-#include "work_model.hpp"
+#include "tools/bench/nn/conv_work_model.hpp"
+#include "tools/bench/nn/machine.hpp"
+#include "tools/bench/nn/work_model.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 
 struct Timing {
   bool measured = false;
@@ -85,4 +85,4 @@ struct BenchResults {
   std::vector<PeerRun> conv_peers;
 };
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -8,7 +8,9 @@
 #include <utility>
 #include <vector>
 
-namespace bcnav::bench {
+#include "tools/bench/nn/results.hpp"
+
+namespace bcnav::tools::bench {
 
 struct Stats {
   double median = 0, min = 0, max = 0;
@@ -40,4 +42,17 @@ Stats time_ms(int warmup, int reps, F&& f) {
   return stats_of(std::move(t));
 }
 
-}  // namespace bcnav::bench
+// time_ms as the report's Timing (measured when any call was timed).
+template <class F>
+Timing timed(int warmup, int reps, F&& f) {
+  const Stats s = time_ms(warmup, reps, std::forward<F>(f));
+  Timing r;
+  r.measured = reps > 0;
+  r.reps = reps;
+  r.median_ms = s.median;
+  r.min_ms = s.min;
+  r.max_ms = s.max;
+  return r;
+}
+
+}  // namespace bcnav::tools::bench

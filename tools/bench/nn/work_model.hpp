@@ -28,9 +28,9 @@
 
 #include <cstddef>
 
-#include "nn/arch.hpp"
+#include "firmware_like/nn/arch.hpp"
 
-namespace bcnav::bench {
+namespace bcnav::tools::bench {
 
 struct WorkModel {
   double conv1_macs = 0, conv2_macs = 0, dense1_macs = 0, dense2_macs = 0;
@@ -62,4 +62,4 @@ static_assert(WorkModel::of(fw::nn::paper_arch(8)).forward_macs ==
 static_assert(WorkModel::of(fw::nn::authors_arch(8)).forward_macs ==
               fw::nn::authors_arch(8).forward_macs());
 
-}  // namespace bcnav::bench
+}  // namespace bcnav::tools::bench

@@ -1,10 +1,10 @@
 #include <array>
 #include <cmath>
 
-#include "analysis/allocentric.hpp"
-#include "report/figures/figures.hpp"
-#include "report/figures/map_panel.hpp"
-#include "report/plot/canvas.hpp"
+#include "tools/analysis/allocentric.hpp"
+#include "tools/report/figures/figures.hpp"
+#include "tools/report/figures/map_panel.hpp"
+#include "tools/report/plot/canvas.hpp"
 
 namespace bcnav::tools::report::figures {
 

@@ -1,9 +1,9 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "report/figures/figures.hpp"
-#include "report/plot/canvas.hpp"
-#include "report/plot/polar.hpp"
+#include "tools/report/figures/figures.hpp"
+#include "tools/report/plot/canvas.hpp"
+#include "tools/report/plot/polar.hpp"
 
 namespace bcnav::tools::report::figures {
 
@@ -25,10 +25,10 @@ cv::Mat3b camera_polar(const std::vector<CameraSnapshot>& snaps, const std::stri
     char head[96];
     std::snprintf(head, sizeof head, "t = %.1f s, MSE %.4f", s.t_s, static_cast<double>(s.loss));
     plot::text(cam, head, {kSize / 2, 18}, plot::Align::kCentre, {0.45, 1, plot::kBlack});
-    const cv::Mat3b polar = plot::polar_plot(
-        kSize, s.count,
-        {{s.predicted, plot::kBlue, "predicted (CNN)"}, {s.target, plot::kOrange, "target (laser)"}},
-        "cells, ahead up, counter-clockwise");
+    const cv::Mat3b polar = plot::polar_plot(kSize, s.count,
+                                             {{s.predicted, plot::kBlue, "predicted (CNN)"},
+                                              {s.target, plot::kOrange, "target (laser)"}},
+                                             "cells, ahead up, counter-clockwise");
     cols.push_back(plot::vstack({cam, polar}, 4));
   }
   if (cols.empty()) cols.push_back(plot::blank(kSize, 60));

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "analysis/manifest.hpp"
-#include "analysis/results.hpp"
-#include "analysis/track.hpp"
-#include "report/camera_frames.hpp"
-#include "world/world.hpp"
+#include "sim_backend/world/world.hpp"
+#include "tools/analysis/manifest.hpp"
+#include "tools/analysis/results.hpp"
+#include "tools/analysis/track.hpp"
+#include "tools/report/camera_frames.hpp"
 
 namespace bcnav::tools::report::figures {
 
@@ -30,8 +30,7 @@ cv::Mat3b allocentric(const sim::World& world, const analysis::Track& track,
                       const std::string& title);
 
 // Figure 7: the trajectory coloured by each frame's mean squared error.
-cv::Mat3b loss_map(const sim::World& world, const analysis::Track& track,
-                   const std::string& title);
+cv::Mat3b loss_map(const sim::World& world, const analysis::Track& track, const std::string& title);
 
 // Figure 8: for grid cells `cells`, the true map over the floor, the labels and the
 // predictions at the visited points.
@@ -44,6 +43,7 @@ cv::Mat3b camera_polar(const std::vector<CameraSnapshot>& snaps, const std::stri
 // Per variant, from the analysis library's results (Results::variants): contacts per 100 m,
 // MSE of all cells beside the front cells' MSE and the per-cell-mean baseline's, and the
 // fraction of collision-free episodes (bar charts side by side, each bar labelled).
-cv::Mat3b variant_bars(const std::vector<analysis::GroupResult>& variants, const std::string& title);
+cv::Mat3b variant_bars(const std::vector<analysis::GroupResult>& variants,
+                       const std::string& title);
 
 }  // namespace bcnav::tools::report::figures

@@ -1,10 +1,10 @@
 #include <opencv2/imgproc.hpp>
 
-#include "cells/place.hpp"
-#include "report/figures/figures.hpp"
-#include "report/figures/map_panel.hpp"
-#include "report/plot/canvas.hpp"
-#include "report/plot/colormap.hpp"
+#include "firmware_like/cells/place.hpp"
+#include "tools/report/figures/figures.hpp"
+#include "tools/report/figures/map_panel.hpp"
+#include "tools/report/plot/canvas.hpp"
+#include "tools/report/plot/colormap.hpp"
 
 namespace bcnav::tools::report::figures {
 

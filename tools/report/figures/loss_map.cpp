@@ -1,10 +1,10 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "report/figures/figures.hpp"
-#include "report/figures/map_panel.hpp"
-#include "report/plot/canvas.hpp"
-#include "report/stats.hpp"
+#include "tools/report/figures/figures.hpp"
+#include "tools/report/figures/map_panel.hpp"
+#include "tools/report/plot/canvas.hpp"
+#include "tools/report/stats.hpp"
 
 namespace bcnav::tools::report::figures {
 

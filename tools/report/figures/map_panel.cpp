@@ -1,10 +1,10 @@
-#include "report/figures/map_panel.hpp"
+#include "tools/report/figures/map_panel.hpp"
 
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
-#include "report/plot/canvas.hpp"
-#include "report/plot/colormap.hpp"
+#include "tools/report/plot/canvas.hpp"
+#include "tools/report/plot/colormap.hpp"
 
 namespace bcnav::tools::report::figures {
 

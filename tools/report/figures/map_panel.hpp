@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "world/top_down_map.hpp"
+#include "sim_backend/world/top_down_map.hpp"
 
 namespace bcnav::tools::report::figures {
 

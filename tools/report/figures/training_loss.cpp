@@ -2,9 +2,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "report/figures/figures.hpp"
-#include "report/plot/axes.hpp"
-#include "report/stats.hpp"
+#include "tools/report/figures/figures.hpp"
+#include "tools/report/plot/axes.hpp"
+#include "tools/report/stats.hpp"
 
 namespace bcnav::tools::report::figures {
 

@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <string>
 
-#include "report/figures/figures.hpp"
-#include "report/plot/axes.hpp"
+#include "tools/report/figures/figures.hpp"
+#include "tools/report/plot/axes.hpp"
 
 namespace bcnav::tools::report::figures {
 

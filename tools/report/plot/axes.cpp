@@ -1,10 +1,10 @@
-#include "report/plot/axes.hpp"
+#include "tools/report/plot/axes.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "report/plot/ticks.hpp"
+#include "tools/report/plot/ticks.hpp"
 
 namespace bcnav::tools::report::plot {
 
@@ -84,8 +84,7 @@ void Axes::frame() {
     const cv::Point p = to_px(x_.lo, t);
     cv::line(img_, {area_.x, p.y}, {area_.x + area_.width - 1, p.y}, kLightGrey, 1);
     cv::line(img_, {area_.x - 4, p.y}, {area_.x, p.y}, kBlack, 1);
-    text(img_, format_tick(t, y_.lo, y_.hi, 5), {area_.x - 6, p.y + 4}, Align::kRight,
-         kTickStyle);
+    text(img_, format_tick(t, y_.lo, y_.hi, 5), {area_.x - 6, p.y + 4}, Align::kRight, kTickStyle);
   }
   cv::rectangle(img_, area_, kBlack, 1);
 }
@@ -108,8 +107,8 @@ void Axes::line(std::span<const double> xs, std::span<const double> ys, const cv
   }
 }
 
-void Axes::points(std::span<const double> xs, std::span<const double> ys,
-                  const cv::Scalar& colour, int radius) {
+void Axes::points(std::span<const double> xs, std::span<const double> ys, const cv::Scalar& colour,
+                  int radius) {
   cv::Mat3b roi = img_(area_);
   const cv::Point off(area_.x, area_.y);
   for (std::size_t i = 0; i < std::min(xs.size(), ys.size()); ++i) {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "report/plot/canvas.hpp"
+#include "tools/report/plot/canvas.hpp"
 
 namespace bcnav::tools::report::plot {
 

@@ -1,4 +1,4 @@
-#include "report/plot/canvas.hpp"
+#include "tools/report/plot/canvas.hpp"
 
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
@@ -6,8 +6,16 @@
 namespace bcnav::tools::report::plot {
 
 namespace {
+
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+// The one place ink is put: every text, upright or turned, in the same font, with `origin` the
+// left end of its baseline.
+void put_text(cv::Mat3b& img, const std::string& s, cv::Point origin, const TextStyle& style) {
+  cv::putText(img, s, origin, kFont, style.scale, style.colour, style.thickness, cv::LINE_AA);
 }
+
+}  // namespace
 
 cv::Mat3b blank(int width, int height, const cv::Scalar& colour) {
   return cv::Mat3b(std::max(height, 1), std::max(width, 1),
@@ -25,20 +33,17 @@ void text(cv::Mat3b& img, const std::string& s, cv::Point anchor, Align align,
   const cv::Size sz = text_size(s, style);
   if (align == Align::kCentre) anchor.x -= sz.width / 2;
   if (align == Align::kRight) anchor.x -= sz.width;
-  cv::putText(img, s, anchor, kFont, style.scale, style.colour, style.thickness, cv::LINE_AA);
+  put_text(img, s, anchor, style);
 }
 
-void vertical_text(cv::Mat3b& img, const std::string& s, cv::Point centre,
-                   const TextStyle& style) {
+void vertical_text(cv::Mat3b& img, const std::string& s, cv::Point centre, const TextStyle& style) {
   // Draw horizontally on a scratch image, then rotate it into place: putText cannot rotate.
   const cv::Size sz = text_size(s, style);
   cv::Mat3b scratch = blank(sz.width + 4, sz.height + 8);
-  cv::putText(scratch, s, {2, sz.height + 2}, kFont, style.scale, style.colour, style.thickness,
-              cv::LINE_AA);
+  put_text(scratch, s, {2, sz.height + 2}, style);
   cv::Mat3b rotated;
   cv::rotate(scratch, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-  cv::Rect r(centre.x - rotated.cols / 2, centre.y - rotated.rows / 2, rotated.cols,
-             rotated.rows);
+  cv::Rect r(centre.x - rotated.cols / 2, centre.y - rotated.rows / 2, rotated.cols, rotated.rows);
   const cv::Rect clipped = r & cv::Rect(0, 0, img.cols, img.rows);
   if (clipped.empty()) return;
   const cv::Rect src(clipped.x - r.x, clipped.y - r.y, clipped.width, clipped.height);
@@ -83,13 +88,12 @@ cv::Mat3b vstack(const std::vector<cv::Mat3b>& panels, int gap) {
   return stack(panels, gap, Along::kY);
 }
 
-cv::Mat3b with_title(const cv::Mat3b& body, const std::string& title,
-                     const std::string& subtitle) {
+cv::Mat3b with_title(const cv::Mat3b& body, const std::string& title, const std::string& subtitle) {
   const TextStyle big{0.7, 2, kBlack};
   const TextStyle small{0.45, 1, {80, 80, 80}};
   const int band = subtitle.empty() ? 40 : 62;
-  const int w = std::max({body.cols, text_size(title, big).width + 20,
-                          text_size(subtitle, small).width + 20});
+  const int w = std::max(
+      {body.cols, text_size(title, big).width + 20, text_size(subtitle, small).width + 20});
   cv::Mat3b out = blank(w, body.rows + band);
   text(out, title, {w / 2, 28}, Align::kCentre, big);
   if (!subtitle.empty()) text(out, subtitle, {w / 2, 52}, Align::kCentre, small);

@@ -1,12 +1,12 @@
-#include "report/plot/colormap.hpp"
+#include "tools/report/plot/colormap.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "report/plot/canvas.hpp"
-#include "report/plot/ticks.hpp"
+#include "tools/report/plot/canvas.hpp"
+#include "tools/report/plot/ticks.hpp"
 
 namespace bcnav::tools::report::plot {
 

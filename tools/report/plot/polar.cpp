@@ -1,4 +1,4 @@
-#include "report/plot/polar.hpp"
+#include "tools/report/plot/polar.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,8 +25,8 @@ cv::Mat3b polar_plot(int size, int cells, const std::vector<PolarCurve>& curves,
   for (double ring : {0.25, 0.5, 0.75, 1.0}) {
     cv::circle(img, pt(c), cvRound(radius * ring), ring == 1.0 ? kGrey : kLightGrey, 1,
                cv::LINE_AA);
-    text(img, ring == 1.0 ? "1" : std::to_string(ring).substr(1, ring == 0.5 ? 2 : 3), pt(c + cv::Point2d(3, -radius * ring - 2)), Align::kLeft,
-         small);
+    text(img, ring == 1.0 ? "1" : std::to_string(ring).substr(1, ring == 0.5 ? 2 : 3),
+         pt(c + cv::Point2d(3, -radius * ring - 2)), Align::kLeft, small);
   }
   for (int t = 0; t < cells; ++t) {
     cv::line(img, pt(c), pt(polar_point(c, radius, t, cells, 1.0)), kLightGrey, 1, cv::LINE_AA);
@@ -39,7 +39,8 @@ cv::Mat3b polar_plot(int size, int cells, const std::vector<PolarCurve>& curves,
   for (const auto& curve : curves) {
     std::vector<cv::Point> poly;
     for (int t = 0; t < std::min<int>(cells, static_cast<int>(curve.values.size())); ++t) {
-      poly.push_back(pt(polar_point(c, radius, t, cells, curve.values[static_cast<std::size_t>(t)])));
+      poly.push_back(
+          pt(polar_point(c, radius, t, cells, curve.values[static_cast<std::size_t>(t)])));
     }
     if (poly.empty()) continue;
     cv::polylines(img, poly, true, curve.colour, 2, cv::LINE_AA);

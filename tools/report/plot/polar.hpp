@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "report/plot/axes.hpp"
+#include "tools/report/plot/axes.hpp"
 
 namespace bcnav::tools::report::plot {
 

@@ -1,4 +1,4 @@
-#include "report/plot/ticks.hpp"
+#include "tools/report/plot/ticks.hpp"
 
 #include <algorithm>
 #include <cmath>

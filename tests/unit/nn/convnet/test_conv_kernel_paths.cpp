@@ -11,9 +11,9 @@
 #include <random>
 #include <vector>
 
-#include "convnet_test_util.hpp"
-#include "nn/convnet/conv_kernels.hpp"
-#include "nn/convnet/convnet.hpp"
+#include "firmware_like/nn/convnet/conv_kernels.hpp"
+#include "firmware_like/nn/convnet/convnet.hpp"
+#include "tests/unit/nn/convnet/convnet_test_util.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
@@ -128,26 +128,12 @@ ConvNetArch small_paths_arch() {
 
 void check_gradient(Isa isa) {
   const ConvNetArch a = small_paths_arch();
-  ConvNetOptions o;
-  o.isa = isa;
-  o.batch = 3;
-  o.optimizer.kind = OptimizerKind::kSgdNesterov;  // learning rate 1, no momentum: p -= grad
-  o.optimizer.learning_rate = 1.0f;
-  o.optimizer.momentum = 0.0f;
-  ConvNet net(a, o);
+  ConvNet net(a, test::sgd_unit_step(isa, 3));
   std::mt19937 gen(9);
   std::vector<std::uint8_t> rgb;
   std::vector<float> target;
   test::batch_of(a.in, 3, gen, rgb, target);
   for (float& t : target) t = 0.2f + 0.6f * t;
-  const std::vector<float> p0(net.params().begin(), net.params().end());
-  net.train_batch(rgb, target, 3);
-  std::vector<float> grad(p0.size());
-  for (std::size_t i = 0; i < p0.size(); ++i) grad[i] = p0[i] - net.params()[i];
-  auto loss_at = [&](const std::vector<float>& p) {
-    std::copy(p.begin(), p.end(), net.params().begin());
-    return double(net.train_batch(rgb, target, 3));
-  };
   const ConvNetLayout L = ConvNetLayout::of(a);
   std::vector<std::size_t> probe;
   for (int l = 0; l < a.layers; ++l) {
@@ -158,19 +144,8 @@ void check_gradient(Isa isa) {
   }
   probe.push_back(L.head_w.at + 40);
   probe.push_back(L.out_w.at + 7);
-  const float eps = 5e-4f;
-  int significant = 0;
-  for (const std::size_t i : probe) {
-    std::vector<float> p = p0;
-    p[i] = p0[i] + eps;
-    const double up = loss_at(p);
-    p[i] = p0[i] - eps;
-    const double down = loss_at(p);
-    const double fd = (up - down) / (2.0 * eps);
-    const double scale = std::max({std::abs(fd), std::abs(double(grad[i])), 1e-3});
-    EXPECT_NEAR(grad[i], fd, 0.05 * scale + 2e-5) << "parameter " << i << " isa " << isa_name(isa);
-    if (std::abs(fd) > 1e-4) ++significant;
-  }
+  const int significant =
+      test::expect_gradient_matches_finite_differences(net, rgb, target, 3, probe, isa_name(isa));
   // The comparison means something only if the gradients are not all about zero.
   EXPECT_GT(significant, static_cast<int>(probe.size()) / 2);
 }

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "convnet_test_util.hpp"
-#include "nn/convnet/conv_kernels.hpp"
+#include "firmware_like/nn/convnet/conv_kernels.hpp"
+#include "tests/unit/nn/convnet/convnet_test_util.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
@@ -25,7 +25,8 @@ void expect_close(const std::vector<float>& a, const std::vector<float>& b, cons
   EXPECT_LT(worst, 1e-4) << what << " " << kernels;
 }
 
-const ConvS2Geom kShapes[] = {{7, 9, 3, 16}, {8, 8, 16, 32}, {5, 6, 32, 16}, {16, 16, 3, 48}, {2, 3, 16, 16}};
+const ConvS2Geom kShapes[] = {
+    {7, 9, 3, 16}, {8, 8, 16, 32}, {5, 6, 32, 16}, {16, 16, 3, 48}, {2, 3, 16, 16}};
 
 TEST(ConvKernels, ForwardMatchesReference) {
   for (const ConvS2Geom& g : kShapes) {

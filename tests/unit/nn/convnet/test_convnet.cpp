@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "convnet_test_util.hpp"
+#include "tests/unit/nn/convnet/convnet_test_util.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
@@ -15,14 +15,7 @@ namespace {
 using test::tiny_arch;
 
 ConvNetOptions sgd_unit_step(Isa isa) {
-  // Plain SGD, learning rate 1, no momentum: one update subtracts exactly the gradient.
-  ConvNetOptions o;
-  o.isa = isa;
-  o.batch = 4;
-  o.optimizer.kind = OptimizerKind::kSgdNesterov;
-  o.optimizer.learning_rate = 1.0f;
-  o.optimizer.momentum = 0.0f;
-  return o;
+  return test::sgd_unit_step(isa, 4);
 }
 
 // The gradient of the batch's mean MSE (what train_batch reports, before its update, with the
@@ -35,16 +28,6 @@ void check_gradient(Isa isa) {
   std::vector<float> target;
   test::batch_of(a.in, 4, gen, rgb, target);
   for (float& t : target) t = 0.2f + 0.6f * t;
-  const std::vector<float> p0(net.params().begin(), net.params().end());
-
-  net.train_batch(rgb, target, 4);
-  std::vector<float> grad(p0.size());
-  for (std::size_t i = 0; i < p0.size(); ++i) grad[i] = p0[i] - net.params()[i];
-
-  auto loss_at = [&](const std::vector<float>& p) {
-    std::copy(p.begin(), p.end(), net.params().begin());
-    return double(net.train_batch(rgb, target, 4));
-  };
   const ConvNetLayout L = ConvNetLayout::of(a);
   std::vector<std::size_t> probe;
   for (int l = 0; l < a.layers; ++l) {
@@ -57,21 +40,7 @@ void check_gradient(Isa isa) {
   probe.push_back(L.head_b.at + 1);
   probe.push_back(L.out_w.at + 4);
   probe.push_back(L.out_b.at + 2);
-  // Small enough that no probe crosses a ReLU kink, large enough for the float loss.
-  const float eps = 5e-4f;
-  int checked = 0;
-  for (const std::size_t i : probe) {
-    std::vector<float> p = p0;
-    p[i] = p0[i] + eps;
-    const double up = loss_at(p);
-    p[i] = p0[i] - eps;
-    const double down = loss_at(p);
-    const double fd = (up - down) / (2.0 * eps);
-    const double scale = std::max({std::abs(fd), std::abs(double(grad[i])), 1e-3});
-    EXPECT_NEAR(grad[i], fd, 0.05 * scale + 2e-5) << "parameter " << i << " isa " << isa_name(isa);
-    ++checked;
-  }
-  EXPECT_EQ(checked, static_cast<int>(probe.size()));
+  test::expect_gradient_matches_finite_differences(net, rgb, target, 4, probe, isa_name(isa));
 }
 
 TEST(ConvNet, GradientMatchesFiniteDifferencesPortable) {

@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "convnet_test_util.hpp"
-#include "nn/network.hpp"
+#include "firmware_like/nn/network.hpp"
+#include "tests/unit/nn/convnet/convnet_test_util.hpp"
 
 namespace bcnav::fw::nn {
 namespace {

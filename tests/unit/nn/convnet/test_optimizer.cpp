@@ -6,13 +6,14 @@
 #include <cmath>
 #include <vector>
 
-#include "nn/optimizer.hpp"
+#include "firmware_like/nn/optimizer.hpp"
 
 namespace bcnav::fw::nn {
 namespace {
 
 TEST(Optimizer, EveryKindMinimizesAQuadratic) {
-  for (const auto kind : {OptimizerKind::kSgdNesterov, OptimizerKind::kAdam, OptimizerKind::kAdamW}) {
+  for (const auto kind :
+       {OptimizerKind::kSgdNesterov, OptimizerKind::kAdam, OptimizerKind::kAdamW}) {
     OptimizerConfig c;
     c.kind = kind;
     c.learning_rate = 0.05f;

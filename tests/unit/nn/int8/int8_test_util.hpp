@@ -10,9 +10,9 @@
 #include <span>
 #include <vector>
 
-#include "nn/arch.hpp"
-#include "nn/int8/int8_network.hpp"
-#include "nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/arch.hpp"
+#include "firmware_like/nn/int8/int8_network.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
 
 namespace bcnav::fw::nn::test {
 

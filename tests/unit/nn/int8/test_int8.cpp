@@ -14,11 +14,11 @@
 #include <random>
 #include <vector>
 
-#include "int8_test_util.hpp"
-#include "nn/int8/int8_kernels.hpp"
-#include "nn/int8/int8_network.hpp"
-#include "nn/int8/quantize.hpp"
-#include "nn/thread_pool.hpp"
+#include "firmware_like/nn/int8/int8_kernels.hpp"
+#include "firmware_like/nn/int8/int8_network.hpp"
+#include "firmware_like/nn/int8/quantize.hpp"
+#include "firmware_like/nn/thread_pool.hpp"
+#include "tests/unit/nn/int8/int8_test_util.hpp"
 
 namespace bcnav::fw::nn {
 namespace {

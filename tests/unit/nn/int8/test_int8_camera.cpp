@@ -9,10 +9,10 @@
 #include <cstdio>
 #include <vector>
 
-#include "nn/network.hpp"
-#include "sensors/camera.hpp"
-#include "world/outline.hpp"
-#include "world/world_loader.hpp"
+#include "firmware_like/nn/network.hpp"
+#include "sim_backend/sensors/camera.hpp"
+#include "sim_backend/world/outline.hpp"
+#include "sim_backend/world/world_loader.hpp"
 
 namespace bcnav::fw::nn {
 namespace {

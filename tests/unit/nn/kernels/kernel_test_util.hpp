@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "nn/cpu_features.hpp"
-#include "nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
 
 namespace bcnav::fw::nn::test {
 

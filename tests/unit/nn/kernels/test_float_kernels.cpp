@@ -8,9 +8,9 @@
 #include <limits>
 #include <vector>
 
-#include "kernel_test_util.hpp"
-#include "nn/cpu_features.hpp"
-#include "nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/cpu_features.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
+#include "tests/unit/nn/kernels/kernel_test_util.hpp"
 
 namespace bcnav::fw::nn::test {
 namespace {

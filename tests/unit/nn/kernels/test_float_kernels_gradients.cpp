@@ -12,8 +12,8 @@
 #include <functional>
 #include <vector>
 
-#include "kernel_test_util.hpp"
-#include "nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
+#include "tests/unit/nn/kernels/kernel_test_util.hpp"
 
 namespace bcnav::fw::nn::test {
 namespace {

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "kernel_test_util.hpp"
-#include "nn/kernels/float_kernels.hpp"
-#include "nn/thread_pool.hpp"
+#include "firmware_like/nn/kernels/float_kernels.hpp"
+#include "firmware_like/nn/thread_pool.hpp"
+#include "tests/unit/nn/kernels/kernel_test_util.hpp"
 
 namespace bcnav::fw::nn::test {
 namespace {

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <vector>
 
-#include "unit/nn/network/tiny_nets.hpp"
+#include "tests/unit/nn/network/tiny_nets.hpp"
 
 namespace bcnav::fw::nn {
 template class Network<test::kTiny>;

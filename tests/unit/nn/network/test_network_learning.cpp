@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "unit/nn/network/tiny_nets.hpp"
+#include "tests/unit/nn/network/tiny_nets.hpp"
 
 namespace bcnav::fw::nn {
 template class Network<test::kLearn>;

@@ -9,7 +9,7 @@
 #include <iterator>
 #include <vector>
 
-#include "unit/nn/network/tiny_nets.hpp"
+#include "tests/unit/nn/network/tiny_nets.hpp"
 
 namespace bcnav::fw::nn {
 namespace {

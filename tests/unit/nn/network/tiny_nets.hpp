@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "nn/network_impl.hpp"
-#include "nn/rng.hpp"
+#include "firmware_like/nn/network_impl.hpp"
+#include "firmware_like/nn/rng.hpp"
 
 namespace bcnav::fw::nn::test {
 
