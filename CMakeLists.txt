@@ -4,7 +4,10 @@ project(bcnav VERSION 0.1.0 LANGUAGES CXX)
 # ---------------------------------------------------------------------------
 # Options
 # ---------------------------------------------------------------------------
-option(BCNAV_SANITIZE   "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# BCNAV_SANITIZE: OFF; ON or address = AddressSanitizer + UndefinedBehaviorSanitizer; thread =
+# ThreadSanitizer (the threaded hand-overs, `ctest -L tsan`). Each in a build folder of its own.
+set(BCNAV_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON/address (ASan + UBSan) or thread (TSan)")
+set_property(CACHE BCNAV_SANITIZE PROPERTY STRINGS OFF ON address thread)
 option(BCNAV_BENCHMARKS "Build the benchmark programs (Google Benchmark)"          ON)
 option(BCNAV_TESTS      "Build the test suite (GoogleTest, CTest)"                  ON)
 option(BCNAV_PEERS      "Benchmark peers: the CNN in libtorch and OpenCV dnn (tools/setup.sh --peers)" OFF)
@@ -18,9 +21,20 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-if(BCNAV_SANITIZE)
+# BCNAV_TSAN is the one test of "is this the ThreadSanitizer build"; if(BCNAV_SANITIZE) stays
+# true for every sanitizer build (no tools/, no allocation tests: they replace the allocator).
+string(TOLOWER "${BCNAV_SANITIZE}" bcnav_sanitize)
+set(BCNAV_TSAN OFF)
+if(bcnav_sanitize STREQUAL "thread")
+  set(BCNAV_TSAN ON)
+  # -O1 and line tables only (-g1): TSan reports need file:line, not variables; keeps it fast.
+  add_compile_options(-fsanitize=thread -O1 -g1 -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(bcnav_sanitize MATCHES "^(on|address|yes|true|1)$")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+elseif(BCNAV_SANITIZE)
+  message(FATAL_ERROR "BCNAV_SANITIZE=${BCNAV_SANITIZE}: expected OFF, ON, address or thread")
 endif()
 
 # ---------------------------------------------------------------------------
@@ -82,6 +96,9 @@ add_subdirectory(firmware_like)
 add_subdirectory(sim_backend)
 if(NOT BCNAV_SANITIZE)
   add_subdirectory(tools)
+elseif(BCNAV_TSAN)
+  # The TSan tests of the DDS board claim a DDS domain of their own (bcnav_process: no DDS).
+  add_subdirectory(tools/common)
 endif()
 
 if(BCNAV_TESTS)

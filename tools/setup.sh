@@ -24,11 +24,15 @@ packages=(
   libeigen3-dev libsimbody-dev libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   # DDS: Fast DDS 2.9, Fast CDR, the IDL compiler and the fastdds CLI
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # DDS-Security: tools/make-secure-dir.sh makes the CA, the identities and signs the documents
+  openssl
   # MCAP recordings (bcnav_mcap): zstd and lz4 chunks, zlib's CRC32
   liblz4-dev libzstd-dev zlib1g-dev
   # tests and benchmarks; clang + its runtime build the libFuzzer target (tests/fuzz);
   # clang-format checks the layout of every source file (tools/check-format.sh)
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev clang-format
+  # the two-hosts test (tests/integration/test_two_hosts.cpp): ip netns, veth
+  iproute2
 )
 # Node for the JavaScript MCAP check (tests/js). Only from apt when there is no node at all:
 # Debian's npm over another Node installation (e.g. NodeSource's) conflicts with it.

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "hal/common/stop_signal.hpp"
 #include "hal/dds/dds_board.hpp"
@@ -45,6 +46,30 @@ class OwnedDdsBoard final : public OwnedBoard {
   }
 
   void stop() override { dds_.stop(); }
+
+  // What the wire delivered: per sensor topic the samples received and those missing by
+  // header.seq (the lossy-wire promise: what did not arrive is counted), and failed writes.
+  BoardReport report() override {
+    static constexpr const char* kNames[hal::dds::kSensorTopics] = {"scan", "pose", "camera",
+                                                                    "contact", "clock"};
+    const hal::dds::DdsBoardStats st = dds_.stats();
+    std::string json = "\"wire\": {";
+    std::string line = "[bcnav-controller] wire:";
+    for (std::size_t i = 0; i < hal::dds::kSensorTopics; ++i) {
+      json += std::string(i ? ", " : "") + "\"" + kNames[i] +
+              "\": {\"received\": " + std::to_string(st.received[i]) +
+              ", \"seq_gaps\": " + std::to_string(st.seq_gaps[i]) +
+              ", \"seq_resets\": " + std::to_string(st.seq_resets[i]) + "}";
+      line += std::string(" ") + kNames[i] + " " + std::to_string(st.received[i]) + " (missing " +
+              std::to_string(st.seq_gaps[i]) + ")";
+    }
+    json += ", \"sim_restarts\": " + std::to_string(st.sim_restarts) +
+            ", \"failed_writes\": " + std::to_string(st.failed_writes) + "}";
+    std::printf("%s, simulation restarts %llu, failed writes %llu\n", line.c_str(),
+                static_cast<unsigned long long>(st.sim_restarts),
+                static_cast<unsigned long long>(st.failed_writes));
+    return {.exit_code = 0, .stats_field = json};
+  }
 
  private:
   hal::dds::DdsBoard dds_;
@@ -129,8 +154,11 @@ std::unique_ptr<OwnedBoard> make_board(const Options& o, int camera_width, int c
   const auto patience = std::chrono::milliseconds(static_cast<long>(o.lockstep_patience_s * 1000));
   switch (o.board) {
     case BoardKind::kDds:
-      return std::make_unique<OwnedDdsBoard>(hal::dds::DdsBoardOptions{
-          .domain = o.domain, .lockstep = o.lockstep, .lockstep_patience = patience});
+      return std::make_unique<OwnedDdsBoard>(
+          hal::dds::DdsBoardOptions{.domain = o.domain,
+                                    .lockstep = o.lockstep,
+                                    .lockstep_patience = patience,
+                                    .secure_dir = o.secure_dir});
     case BoardKind::kReplay:
       return std::make_unique<OwnedReplayBoard>(o.recording, patience);
     case BoardKind::kLoopback:

@@ -12,8 +12,10 @@
 #include "firmware_like/app/options.hpp"
 #include "firmware_like/control/controller.hpp"
 #include "firmware_like/control/realtime.hpp"
+#include "hal/common/line_buffered_output.hpp"
 #include "hal/common/monotonic.hpp"
 #include "hal/common/stop_signal.hpp"
+#include "idl/wire/participant.hpp"
 
 namespace {
 
@@ -177,6 +179,8 @@ int run(const app::Options& o) {
     std::printf("[bcnav-controller] warning: testing an untrained network (no --weights)\n");
   }
   std::fflush(stdout);
+  if (o.board == app::BoardKind::kDds)
+    wire::warn_if_insecure("bcnav-controller", o.secure_dir, o.domain);
 
   if (const std::optional<int> not_ready = board->wait_until_ready()) return *not_ready;
   std::unique_ptr<nn::Model> untrained;
@@ -286,6 +290,7 @@ int run(const app::Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bcnav::hal::line_buffered_output();
   app::Options options;
   int exit_code = 0;
   if (!app::parse_options(argc, argv, options, exit_code)) return exit_code;

@@ -110,6 +110,9 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
   app.add_option("--domain", o.domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
+  app.add_option("--secure", o.secure_dir,
+                 "--hal dds: DDS-Security folder (tools/make-secure-dir.sh); authenticate as the "
+                 "controller identity");
   app.add_option("--seed", c.seed, "seed of the policies' random turns")->capture_default_str();
   app.add_option("--net-seed", o.net_seed, "seed of the initial weights and dropout")
       ->capture_default_str();

@@ -15,7 +15,8 @@ struct Options {
   BoardKind board = BoardKind::kDds;
   bool lockstep = true;  // --clock lockstep|realtime (loopback is always lockstep)
   int domain = 0;
-  double duration_s = 0.0;  // control time; 0 = until SIGINT/SIGTERM
+  std::string secure_dir{};  // --secure: DDS-Security as the "controller" identity (dds board)
+  double duration_s = 0.0;   // control time; 0 = until SIGINT/SIGTERM
   double lockstep_patience_s = 1.0;
 
   control::ControllerConfig controller{};

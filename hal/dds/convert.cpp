@@ -28,12 +28,14 @@ static_assert(kMaxCells == extent_of<decltype(std::declval<msg::Activations&>().
 static_assert(kMaxStages ==
               extent_of<decltype(std::declval<msg::ControllerStatus&>().stage_calls())>);
 
+// Through a NUL-terminated copy and fixed_string's C-string assignment: its assign(ptr, n) (Fast
+// DDS 2.9) sets the length but writes no terminator, and the serializer sends c_str(), so a
+// shorter text (an empty failsafe reason) went out with the tail of the previous one.
 template <std::size_t N, class FixedString>
 void copy_cstr(const std::array<char, N>& in, FixedString& out) {
-  const void* end = std::memchr(in.data(), '\0', N);
-  const std::size_t n =
-      end == nullptr ? N : static_cast<std::size_t>(static_cast<const char*>(end) - in.data());
-  out.assign(in.data(), n);
+  std::array<char, N + 1> terminated{};
+  std::memcpy(terminated.data(), in.data(), N);
+  out = terminated.data();
 }
 
 PixelEncoding encoding(std::uint8_t e) {

@@ -87,16 +87,28 @@ std::uint32_t random_session() {
 
 // Connected while both the simulation's scan and clock writers are matched; Lost once they
 // were and are not any more (a graceful shutdown unmatches at once, a crash after the
-// participant lease, 20 s by default).
+// participant lease, 20 s by default). So that a killed simulation is not "connected" for those
+// 20 s, a real-time board also calls the link lost while the clock, which bcnav-sim publishes
+// every period, has been silent for longer than `silence_ns` (0: off; lockstep, where a
+// simulation waiting for its peers is silent for good reasons); its next tick connects again.
 class MatchLink final : public Link {
  public:
-  void watch(const wire::MatchCounter* scan, const wire::MatchCounter* clock) {
+  void watch(const wire::MatchCounter* scan, const wire::MatchCounter* clock,
+             const std::atomic<std::int64_t>* last_tick_ns, std::int64_t silence_ns) {
     scan_ = scan;
     clock_ = clock;
+    last_tick_ns_ = last_tick_ns;
+    silence_ns_ = silence_ns;
   }
   LinkState state() override {
     if (scan_ == nullptr || clock_ == nullptr) return LinkState::kWaiting;
-    if (scan_->current() > 0 && clock_->current() > 0) return LinkState::kConnected;
+    if (scan_->current() > 0 && clock_->current() > 0) {
+      if (silence_ns_ > 0 && last_tick_ns_ != nullptr) {
+        const std::int64_t heard = last_tick_ns_->load(std::memory_order_relaxed);
+        if (heard > 0 && monotonic_ns() - heard > silence_ns_) return LinkState::kLost;
+      }
+      return LinkState::kConnected;
+    }
     if (scan_->total() > 0 && clock_->total() > 0) return LinkState::kLost;
     return LinkState::kWaiting;
   }
@@ -104,6 +116,8 @@ class MatchLink final : public Link {
  private:
   const wire::MatchCounter* scan_ = nullptr;
   const wire::MatchCounter* clock_ = nullptr;
+  const std::atomic<std::int64_t>* last_tick_ns_ = nullptr;  // monotonic, 0: none yet
+  std::int64_t silence_ns_ = 0;
 };
 
 }  // namespace
@@ -162,6 +176,7 @@ struct DdsBoard::Impl {
   void on_tick(const msg::SimTick& t) {
     ListenerScope scope(topic(SensorTopic::kClock), t.header().seq());
     sim_session.store(t.session(), std::memory_order_relaxed);
+    last_tick_ns.store(monotonic_ns(), std::memory_order_relaxed);  // the link's liveness
     // A real-time simulation's ticks are for information; so are all ticks to a real-time board.
     if (!options.lockstep || t.clock_mode() != msg::CLOCK_MODE_LOCKSTEP) {
       ticks_ignored.fetch_add(1, std::memory_order_relaxed);
@@ -204,6 +219,7 @@ struct DdsBoard::Impl {
   AnswerRepeat answer_repeat;  // SimTicks from the clock listener, answers from the sender
   std::atomic<std::uint64_t> ticks_ignored{0};
   std::atomic<std::uint32_t> sim_session{0};
+  std::atomic<std::int64_t> last_tick_ns{0};  // when a SimTick last arrived (monotonic)
 
   LatestScanner scanner{scan};
   LatestCamera camera_driver{camera};
@@ -291,15 +307,18 @@ void DdsBoard::Impl::send_loop() {
 DdsBoard::DdsBoard(const DdsBoardOptions& options) : impl_(std::make_unique<Impl>(options)) {
   Impl& b = *impl_;
   b.wire = std::make_unique<wire::ControllerEndpoints>(
-      wire::ControllerEndpoints::Options{
-          .participant = {.domain = options.domain, .name = options.participant_name}},
+      wire::ControllerEndpoints::Options{.participant = {.domain = options.domain,
+                                                         .name = options.participant_name,
+                                                         .secure_dir = options.secure_dir,
+                                                         .identity = "controller"}},
       wire::ControllerEndpoints::Handlers{
           .on_scan = [&b](const msg::LaserScan& s) { b.on_scan(s); },
           .on_camera = [&b](const msg::CameraFrame& f) { b.on_camera(f); },
           .on_pose = [&b](const msg::Pose2D& p) { b.on_pose(p); },
           .on_contact = [&b](const msg::Contact& c) { b.on_contact(c); },
           .on_tick = [&b](const msg::SimTick& t) { b.on_tick(t); }});
-  b.link.watch(&b.wire->scan, &b.wire->clock);
+  b.link.watch(&b.wire->scan, &b.wire->clock, &b.last_tick_ns,
+               options.lockstep ? 0 : std::chrono::nanoseconds(options.clock_silence).count());
   b.sender = std::thread([&b] { b.send_loop(); });
 }
 

@@ -26,6 +26,13 @@ struct DdsBoardOptions {
   bool lockstep = true;
   // How long one lockstep sleep_until waits for the simulation before Wake::kTimedOut.
   std::chrono::milliseconds lockstep_patience{1000};
+  // Real time: the link is lost once the simulation's clock (every period from bcnav-sim) has
+  // been silent this long, even while its writers are still matched - a killed simulation
+  // unmatches only when its participant lease runs out (20 s). Lockstep ignores it.
+  std::chrono::milliseconds clock_silence{500};
+  // DDS-Security folder (tools/make-secure-dir.sh): the participant authenticates as the
+  // "controller" identity; empty: security off.
+  std::string secure_dir{};
   std::string participant_name = "bcnav-controller";
   std::uint32_t session = 0;  // the DriveCommand session; 0 picks a random non-zero one
 };

@@ -106,6 +106,13 @@ class Writer {
 
   std::uint64_t messages() const;
   std::uint64_t bytes_on_disk() const;
+  // Messages in the file for certain: those of the chunks flushed whole.
+  std::uint64_t messages_on_disk() const;
+  // Why writing stopped, empty while it works. A write that fails (disk full, short write)
+  // throws Error naming the file and the reason, cuts the file back to the last record flushed
+  // whole and stops the writer: every later write throws the same, and close() leaves the file
+  // as it is then (no summary, no footer: it reads like a recording whose writer was killed).
+  const std::string& failure() const;
 
  private:
   struct Impl;

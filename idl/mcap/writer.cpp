@@ -1,6 +1,12 @@
 // The MCAP writer: header, schemas/channels/metadata in the data section as they are added,
 // messages in chunks (each followed by one MessageIndex per channel and flushed to the file at
 // once), then on close DataEnd, the summary section, summary offsets and the footer.
+// A write that fails (a full disk: ENOSPC, a short write) cuts the file back to the end of the
+// last record it flushed whole and stops the writer: what is left reads as a recording that
+// ends there, like one whose writer was killed (no summary, no footer).
+#include <stdio_ext.h>  // __fpurge
+#include <unistd.h>     // ftruncate
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -59,6 +65,10 @@ struct Writer::Impl {
   bool closed = false;
   std::uint64_t offset = 0;    // bytes written to the file
   std::uint32_t data_crc = 0;  // CRC of every byte written before DataEnd
+  // What the file holds for certain: its length and messages after the last successful flush.
+  std::uint64_t flushed_offset = 0;
+  std::uint64_t flushed_messages = 0;
+  std::string failure;  // why writing stopped (set once); empty while it works
 
   std::vector<Schema> schemas;
   std::vector<Channel> channels;  // channels[i].id == i + 1
@@ -84,12 +94,32 @@ struct Writer::Impl {
     throw Error(std::string(what) + " " + path + ": " + std::strerror(e));
   }
 
+  // A write or flush failed: whatever part of the records since the last flush reached the
+  // file is cut off (and what stdio still buffers discarded), so the file ends with the last
+  // whole record; every later call throws the same error.
+  [[noreturn]] void fail_writing() {
+    const int e = errno;
+    failure = "cannot write " + path + ": " + std::strerror(e != 0 ? e : EIO) + " (kept " +
+              std::to_string(flushed_messages) + " messages, " + std::to_string(flushed_offset) +
+              " bytes, up to the last complete chunk)";
+    __fpurge(file);
+    if (ftruncate(fileno(file), static_cast<off_t>(flushed_offset)) == 0) {
+      std::fseek(file, static_cast<long>(flushed_offset), SEEK_SET);
+    }
+    offset = flushed_offset;
+    throw Error(failure);
+  }
+  void check_writable() const {
+    if (!failure.empty()) throw Error(failure);
+    if (file == nullptr) throw Error("write to closed recording " + path);
+  }
+
   // Appends bytes to the file; `crc` is their CRC when the caller has it already.
   void put(std::span<const std::uint8_t> bytes, bool data_section = true,
            std::optional<std::uint32_t> crc = std::nullopt) {
-    if (file == nullptr) throw Error("write to closed recording " + path);
+    check_writable();
     if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file) != bytes.size())
-      fail("cannot write");
+      fail_writing();
     if (data_section) {
       data_crc = crc ? detail::crc32_append(data_crc, *crc, bytes.size())
                      : detail::crc32_update(data_crc, bytes);
@@ -98,7 +128,9 @@ struct Writer::Impl {
   }
 
   void sync() {
-    if (std::fflush(file) != 0) fail("cannot write");
+    check_writable();
+    if (std::fflush(file) != 0) fail_writing();
+    flushed_offset = offset;
   }
 
   // Room for `n` more bytes in the open chunk. A chunk closes once it reaches chunk_bytes, so
@@ -122,6 +154,8 @@ struct Writer::Impl {
 
   void close_chunk() {
     if (chunk.empty()) return;
+    std::uint64_t chunk_messages = 0;
+    for (const auto& [channel, entries] : chunk_entries) chunk_messages += entries.size();
     const Compression c = options.compression;
     const bool stored = c == Compression::kNone;
     const std::string_view compression = detail::chunk_compression_name(c);
@@ -195,6 +229,7 @@ struct Writer::Impl {
       put(all);
     }
     sync();  // a killed recorder loses at most the open chunk
+    flushed_messages += chunk_messages;
     chunk_index.push_back(std::move(ix));
     chunk.clear();
     for (auto& [channel, entries] : chunk_entries) entries.clear();
@@ -384,7 +419,7 @@ void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64
   Impl& m = *impl_;
   if (channel_id == 0 || channel_id > m.channels.size())
     throw std::invalid_argument("mcap: write to unknown channel " + std::to_string(channel_id));
-  if (m.file == nullptr) throw Error("write to closed recording " + m.path);
+  m.check_writable();
   if (!m.chunk.empty()) {
     const std::uint64_t lo = std::min(m.chunk_start_ns, log_time_ns);
     const std::uint64_t hi = std::max(m.chunk_end_ns, log_time_ns);
@@ -430,6 +465,7 @@ void Writer::add_metadata(std::string name, std::map<std::string, std::string> e
 
 void Writer::flush() {
   if (impl_->file == nullptr) return;
+  impl_->check_writable();
   impl_->close_chunk();
   impl_->sync();
 }
@@ -438,6 +474,13 @@ void Writer::close() {
   Impl& m = *impl_;
   if (m.closed || m.file == nullptr) return;
   m.closed = true;  // a close that fails half-way is not retried: the file is what it is
+  if (!m.failure.empty()) {
+    // Writing failed: the file ends with the last complete chunk, and stays that way.
+    std::FILE* f = m.file;
+    m.file = nullptr;
+    std::fclose(f);
+    return;
+  }
   m.close_chunk();
   m.write_summary();
   std::FILE* f = m.file;
@@ -450,6 +493,12 @@ std::uint64_t Writer::messages() const {
 }
 std::uint64_t Writer::bytes_on_disk() const {
   return impl_->offset;
+}
+std::uint64_t Writer::messages_on_disk() const {
+  return impl_->flushed_messages;
+}
+const std::string& Writer::failure() const {
+  return impl_->failure;
 }
 
 }  // namespace bcnav::mcap

@@ -11,9 +11,12 @@
 // role's writers go.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <string_view>
+#include <vector>
 
 #include "bcnav_msgs/ActivationsPubSubTypes.h"
 #include "bcnav_msgs/CameraFramePubSubTypes.h"
@@ -26,6 +29,27 @@
 #include "idl/wire/participant.hpp"
 
 namespace bcnav::wire {
+
+// The topics each role writes and reads, listed once: the endpoints below are checked against
+// these lists when they are made, and the DDS-Security permissions are generated from them.
+inline constexpr std::array<TopicId, 5> kSimWrites{TopicId::kScan, TopicId::kCamera, TopicId::kPose,
+                                                   TopicId::kContact, TopicId::kClock};
+inline constexpr std::array<TopicId, 1> kSimReads{TopicId::kDrive};
+inline constexpr std::array<TopicId, 3> kControllerWrites{TopicId::kDrive, TopicId::kActivations,
+                                                          TopicId::kStatus};
+inline constexpr std::array<TopicId, 5> kControllerReads = kSimWrites;
+
+// What each DDS-Security identity (participant.hpp, kSecureIdentities) may publish and
+// subscribe to. sim: the simulation's role (bcnav-sim; bcnav-replay, which plays it); controller:
+// the controller's; recorder and inspector (bcnav-record; bcnav-topic and bcnav-experiment's
+// monitor): every topic read, none written. tools/make-secure-dir.sh writes the permissions
+// documents from this list (`bcnav-topic roles` prints it).
+struct SecurityRole {
+  std::string_view identity;
+  std::vector<TopicId> publishes;
+  std::vector<TopicId> subscribes;
+};
+const std::vector<SecurityRole>& security_roles();
 
 // The simulation's side: one writer per sensor topic and the clock, the drive reader.
 struct SimEndpoints {

@@ -1,7 +1,11 @@
 #include "idl/wire/participant.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 
 #include "bcnav_msgs/ActivationsTypeObject.h"
@@ -31,10 +35,88 @@ void register_type_objects() {
   });
 }
 
-Participant::Participant(const ParticipantOptions& options) : domain_(options.domain) {
+namespace {
+
+// An absolute path to `name` in `dir`; throws naming the file when it cannot be read.
+std::string readable_file(const std::string& dir, const std::string& name) {
+  namespace fs = std::filesystem;
+  const std::string path = fs::absolute(fs::path(dir) / name).lexically_normal().string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    throw std::runtime_error("--secure " + dir + ": " + path +
+                             " is missing (make the folder with tools/make-secure-dir.sh)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  char c = 0;
+  if (!fs::is_regular_file(path, ec) || !in || !in.get(c)) {
+    throw std::runtime_error("--secure " + dir + ": cannot read " + path);
+  }
+  return path;
+}
+
+}  // namespace
+
+SecureFiles secure_files(const std::string& dir, const std::string& identity) {
+  const auto* known = std::find(std::begin(kSecureIdentities), std::end(kSecureIdentities),
+                                std::string_view(identity));
+  if (known == std::end(kSecureIdentities)) {
+    throw std::runtime_error("--secure: unknown identity '" + identity +
+                             "' (sim, controller, recorder or inspector)");
+  }
+  if (dir.empty()) throw std::runtime_error("--secure: empty folder name");
+  SecureFiles f;
+  f.identity_ca = readable_file(dir, "ca_cert.pem");
+  f.certificate = readable_file(dir, identity + "_cert.pem");
+  f.private_key = readable_file(dir, identity + "_key.pem");
+  f.governance = readable_file(dir, "governance.p7s");
+  f.permissions = readable_file(dir, "permissions_" + identity + ".p7s");
+  f.permissions_ca = f.identity_ca;
+  return f;
+}
+
+void apply_security(dds::DomainParticipantQos& qos, const std::string& dir,
+                    const std::string& identity) {
+  const SecureFiles f = secure_files(dir, identity);
+  auto& props = qos.properties().properties();
+  auto set = [&props](const std::string& name, const std::string& value) {
+    props.emplace_back(name, value);
+  };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set(auth + "identity_ca", "file://" + f.identity_ca);
+  set(auth + "identity_certificate", "file://" + f.certificate);
+  set(auth + "private_key", "file://" + f.private_key);
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set(access + "permissions_ca", "file://" + f.permissions_ca);
+  set(access + "governance", "file://" + f.governance);
+  set(access + "permissions", "file://" + f.permissions);
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+std::string security_off_warning(int domain) {
+  return "DDS security off: anyone on domain " + std::to_string(domain) +
+         " can read the sensors and drive the robot (use --secure DIR)";
+}
+
+void warn_if_insecure(const char* program, const std::string& secure_dir, int domain) {
+  if (!secure_dir.empty()) return;
+  std::fprintf(stderr, "%s: %s\n", program, security_off_warning(domain).c_str());
+  std::fflush(stderr);
+}
+
+std::string Participant::refusal_hint(bool writer) const {
+  if (identity_.empty()) return "";
+  return std::string(" (DDS-Security: identity '") + identity_ + "' may not " +
+         (writer ? "publish" : "subscribe to") + " it, see its permissions)";
+}
+
+Participant::Participant(const ParticipantOptions& options)
+    : domain_(options.domain), identity_(options.secure_dir.empty() ? "" : options.identity) {
   register_type_objects();
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   qos.name(options.name);
+  if (!options.secure_dir.empty()) apply_security(qos, options.secure_dir, options.identity);
   // Every bcnav participant answers TypeLookup requests, so a tool can decode its types
   // without having been built with them.
   qos.wire_protocol().builtin.typelookup_config.use_server = true;
@@ -42,8 +124,11 @@ Participant::Participant(const ParticipantOptions& options) : domain_(options.do
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(options.domain), qos);
   if (participant_ == nullptr) {
-    throw std::runtime_error("cannot create DDS participant on domain " +
-                             std::to_string(options.domain));
+    throw std::runtime_error(
+        "cannot create DDS participant on domain " + std::to_string(options.domain) +
+        (identity_.empty() ? std::string()
+                           : " (DDS-Security refused identity '" + identity_ + "' of " +
+                                 options.secure_dir + ": see the middleware's log above)"));
   }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

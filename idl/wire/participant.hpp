@@ -1,5 +1,6 @@
-// DDS plumbing shared by every bcnav process: a participant with the TypeLookup server on, and
-// typed writers and readers whose QoS comes from the topic table (topics.hpp).
+// DDS plumbing shared by every bcnav process: a participant with the TypeLookup server on and,
+// with a secure folder, DDS-Security; and typed writers and readers whose QoS comes from the
+// topic table (topics.hpp).
 //
 // Writers stamp header.seq themselves so the "seq counts without gaps" contract holds for every
 // publisher. Plain types are written into loaned middleware buffers (data-sharing): publishing
@@ -10,6 +11,7 @@
 #include <cstdint>
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -23,8 +25,10 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
+#include "idl/wire/guarded_type.hpp"
 #include "idl/wire/topics.hpp"
 
 namespace bcnav::wire {
@@ -35,7 +39,43 @@ struct ParticipantOptions {
   int domain = 0;
   std::string name = "bcnav";
   bool type_lookup_client = false;  // tools that discover types they were not built with
+  // DDS-Security (docs/topics.md#security): the folder tools/make-secure-dir.sh wrote, and the
+  // identity in it this participant authenticates as (one of kSecureIdentities). Empty
+  // secure_dir: security off, and anyone on the domain can read the sensors and drive.
+  std::string secure_dir{};
+  std::string identity{};
 };
+
+// The identities tools/make-secure-dir.sh makes, and what each may do (idl/wire/endpoints.hpp,
+// security_roles()): the simulation (bcnav-sim, bcnav-replay), the controller, the recorder
+// and a read-only inspection tool (bcnav-topic, bcnav-experiment's monitor).
+inline constexpr std::string_view kSecureIdentities[] = {"sim", "controller", "recorder",
+                                                         "inspector"};
+
+// The files of `identity` in a secure folder, in the layout make-secure-dir.sh writes.
+struct SecureFiles {
+  std::string identity_ca;     // ca_cert.pem: the identity CA (also the permissions CA)
+  std::string certificate;     // <identity>_cert.pem
+  std::string private_key;     // <identity>_key.pem
+  std::string governance;      // governance.p7s (signed by the CA)
+  std::string permissions;     // permissions_<identity>.p7s (signed by the CA)
+  std::string permissions_ca;  // ca_cert.pem
+};
+// Throws std::runtime_error naming the identity when it is not one of kSecureIdentities, or the
+// file when one is missing or unreadable (paths are made absolute).
+SecureFiles secure_files(const std::string& dir, const std::string& identity);
+
+// Sets the DDS-Security properties (PKI-DH authentication, Access-Permissions access control,
+// AES-GCM-GMAC encryption) of `identity` in `dir` on `qos`. Every bcnav participant, the
+// introspection tools' too, gets its security here. Throws like secure_files().
+void apply_security(dds::DomainParticipantQos& qos, const std::string& dir,
+                    const std::string& identity);
+
+// The one line every DDS program prints at start-up without --secure.
+std::string security_off_warning(int domain);
+// Prints security_off_warning(domain) on stderr, prefixed with `program`, when `secure_dir` is
+// empty; else nothing.
+void warn_if_insecure(const char* program, const std::string& secure_dir, int domain);
 
 // Registers the XTypes TypeObjects of every bcnav type (idempotent). Participant does it.
 void register_type_objects();
@@ -51,12 +91,18 @@ class Participant {
   dds::Publisher& publisher() { return *publisher_; }
   dds::Subscriber& subscriber() { return *subscriber_; }
   int domain() const { return domain_; }
+  // The identity it authenticates as; empty with security off.
+  const std::string& identity() const { return identity_; }
+  // " (DDS-Security: identity X may not ...)" for an endpoint the middleware refused; "" when
+  // security is off.
+  std::string refusal_hint(bool writer) const;
 
   // The topic for `spec`, created on first use with `type` registered under spec.type_name.
   dds::Topic& topic(const TopicSpec& spec, dds::TypeSupport type);
 
  private:
   int domain_;
+  std::string identity_;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
@@ -85,11 +131,12 @@ class Writer : public MatchCounter, private dds::DataWriterListener {
   using Sample = typename PubSubType::type;
 
   Writer(Participant& participant, TopicId id) : participant_(participant), spec_(spec(id)) {
-    dds::Topic& t = participant.topic(spec_, dds::TypeSupport(new PubSubType()));
+    dds::Topic& t = participant.topic(spec_, dds::TypeSupport(new GuardedType<PubSubType>()));
     writer_ = participant.publisher().create_datawriter(&t, writer_qos(spec_), this,
                                                         dds::StatusMask::publication_matched());
     if (writer_ == nullptr) {
-      throw std::runtime_error("cannot create DDS writer for topic " + std::string(spec_.name));
+      throw std::runtime_error("cannot create DDS writer for topic " + std::string(spec_.name) +
+                               participant.refusal_hint(true));
     }
     if (!PubSubType().is_plain()) fallback_ = std::make_unique<Sample>();
   }
@@ -145,12 +192,13 @@ class Reader : public MatchCounter, private dds::DataReaderListener {
 
   Reader(Participant& participant, TopicId id, Callback on_sample)
       : participant_(participant), spec_(spec(id)), on_sample_(std::move(on_sample)) {
-    dds::Topic& t = participant.topic(spec_, dds::TypeSupport(new PubSubType()));
+    dds::Topic& t = participant.topic(spec_, dds::TypeSupport(new GuardedType<PubSubType>()));
     dds::StatusMask mask = dds::StatusMask::data_available();
     mask << dds::StatusMask::subscription_matched();
     reader_ = participant.subscriber().create_datareader(&t, reader_qos(spec_), this, mask);
     if (reader_ == nullptr) {
-      throw std::runtime_error("cannot create DDS reader for topic " + std::string(spec_.name));
+      throw std::runtime_error("cannot create DDS reader for topic " + std::string(spec_.name) +
+                               participant.refusal_hint(false));
     }
   }
   ~Reader() override {

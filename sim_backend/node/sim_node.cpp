@@ -65,10 +65,33 @@ std::uint8_t contact_phase(ContactPhase p) {
   return 0;
 }
 
+// The rings hold nothing without delays; with them, every sample pending at once.
+std::size_t ring_capacity(const FaultConfig& f, double rate_hz) {
+  return f.delays() ? DelayRing<float>::capacity_for(f.delay_ms, rate_hz) : 0;
+}
+
+const FaultConfig& checked(const FaultConfig& f, ClockMode clock) {
+  if (const std::string why = check(f); !why.empty()) throw std::invalid_argument(why);
+  if (f.delays() && clock == ClockMode::kLockstep) {
+    throw std::invalid_argument(
+        "delayed samples need --clock realtime (in lockstep the simulation waits for every "
+        "answer: there is no wall time for a sample to be late in)");
+  }
+  return f;
+}
+
 }  // namespace
 
 SimNode::SimNode(Simulation& sim, const NodeConfig& config)
-    : sim_(sim), config_(config), session_(random_session()) {
+    : sim_(sim),
+      config_(config),
+      session_(random_session()),
+      scan_faults_(checked(config.fault, config.clock), FaultStream::kScan),
+      camera_faults_(config.fault, FaultStream::kCamera),
+      delayed_scans_(ring_capacity(config.fault, sim.config().rate_hz),
+                     config.fault.delays() ? static_cast<std::size_t>(sim.config().laser.rays) : 0),
+      delayed_frames_(ring_capacity(config.fault, sim.config().rate_hz / sim.config().camera_every),
+                      config.fault.delays() ? sim.camera().bytes() : 0) {
   const auto& cam = sim_.config().camera;
   if (static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height) * 3 >
       msg::CAMERA_MAX_BYTES) {
@@ -82,24 +105,44 @@ SimNode::SimNode(Simulation& sim, const NodeConfig& config)
   }
   snapshot_.ranges.resize(static_cast<std::size_t>(sim_.config().laser.rays));
   snapshot_.rgb.resize(sim_.camera().bytes());
+  tracker_ = CommandTracker(static_cast<std::int64_t>(config_.command_timeout_s * 1e9));
   dds_ = std::make_unique<wire::SimEndpoints>(
-      wire::ParticipantOptions{.domain = config.domain, .name = "bcnav-sim"},
+      wire::ParticipantOptions{.domain = config.domain,
+                               .name = "bcnav-sim",
+                               .secure_dir = config.secure_dir,
+                               .identity = "sim"},
       [this](const msg::DriveCommand& c) { on_command(to_drive_input(c)); });
+  dds_ready_.store(true, std::memory_order_release);
 }
 
 SimNode::~SimNode() = default;
 
+Arrival SimNode::arrival() const {
+  const int writers =
+      dds_ready_.load(std::memory_order_acquire) ? std::max(dds_->drive.current(), 1) : 1;
+  return {.now_ns = monotonic_ns(), .writers = writers};
+}
+
+void SimNode::report_foreign() {
+  if (const std::uint32_t foreign = tracker_.take_foreign_event()) {
+    std::printf(
+        "[bcnav-sim] a second controller (session %08x) publishes drive commands while session "
+        "%08x drives: its commands are refused until that one has been silent %.2f s\n",
+        foreign, tracker_.owner().value_or(0), config_.command_timeout_s);
+  }
+}
+
 void SimNode::on_command(const DriveInput& cmd) {
   std::lock_guard lock(mutex_);
   if (config_.clock == ClockMode::kLockstep) {
-    const CommandVerdict v = tracker_.on_lockstep(cmd, current_tick_, answered_);
+    const CommandVerdict v = tracker_.on_lockstep(cmd, current_tick_, answered_, arrival());
     if (v == CommandVerdict::kAccepted || v == CommandVerdict::kInvalid) {
       command_ = v == CommandVerdict::kAccepted ? cmd : stop_command(cmd);
       answered_ = true;
       answered_cv_.notify_all();
     }
   } else {
-    const CommandVerdict v = tracker_.on_realtime(cmd);
+    const CommandVerdict v = tracker_.on_realtime(cmd, arrival());
     if (v == CommandVerdict::kAccepted || v == CommandVerdict::kInvalid) {
       command_ = v == CommandVerdict::kAccepted ? cmd : stop_command(cmd);
       command_time_ns_ = monotonic_ns();
@@ -113,6 +156,108 @@ void SimNode::sense(std::int64_t stamp_ns) {
   sim_.scan(snapshot_.ranges);
   snapshot_.has_frame = sim_.camera_due();
   if (snapshot_.has_frame) sim_.render(snapshot_.rgb);
+  snapshot_.scan_fate = scan_faults_.next();
+  snapshot_.camera_fate = snapshot_.has_frame ? camera_faults_.next() : FaultAction::kPass;
+}
+
+bool SimNode::write_scan(std::int64_t stamp_ns, std::span<const float> ranges) {
+  const bool ok = dds_->scan.publish([&](msg::LaserScan& s) {
+    const LaserConfig& lc = sim_.laser().config();
+    s.header().stamp_ns(stamp_ns);
+    s.angle_min_rad(0.0f);
+    s.angle_increment_rad(static_cast<float>(sim_.laser().angle_increment()));
+    s.range_min_m(static_cast<float>(lc.range_min_m));
+    s.range_max_m(static_cast<float>(lc.range_max_m));
+    s.count(static_cast<std::uint32_t>(lc.rays));
+    std::copy(ranges.begin(), ranges.end(), s.ranges_m().begin());
+  });
+  ++(ok ? stats_.scans : stats_.failed_writes);
+  return ok;
+}
+
+bool SimNode::write_camera(std::int64_t stamp_ns, std::span<const std::uint8_t> rgb) {
+  const CameraConfig& cc = sim_.camera().config();
+  // Copied into the middleware's loaned sample (shared memory with data-sharing).
+  const bool ok = dds_->camera.publish([&](msg::CameraFrame& f) {
+    f.header().stamp_ns(stamp_ns);
+    f.hfov_rad(static_cast<float>(cc.hfov_rad));
+    f.width(static_cast<std::uint16_t>(cc.width));
+    f.height(static_cast<std::uint16_t>(cc.height));
+    f.step_bytes(static_cast<std::uint16_t>(cc.width * 3));
+    f.encoding(msg::ENCODING_RGB8);
+    f.reserved(0);
+    std::copy(rgb.begin(), rgb.end(), f.data().begin());
+  });
+  ++(ok ? stats_.frames : stats_.failed_writes);
+  return ok;
+}
+
+bool SimNode::offer_scan(std::int64_t stamp_ns, FaultAction fate) {
+  const std::span<const float> ranges(snapshot_.ranges);
+  switch (fate) {
+    case FaultAction::kPass:
+      return write_scan(stamp_ns, ranges);
+    case FaultAction::kDrop:
+      dds_->scan.inject_seq_gap(1);  // lost on the wire: the reader sees the gap
+      ++stats_.faults.scans_dropped;
+      return false;
+    case FaultAction::kDelay:
+      if (delayed_scans_.full()) {  // the loop ran late: the oldest goes now, early
+        write_scan(delayed_scans_.front().stamp_ns, delayed_scans_.front().payload);
+        delayed_scans_.pop();
+        ++stats_.faults.released_early;
+      }
+      delayed_scans_.push(stamp_ns + static_cast<std::int64_t>(config_.fault.delay_ms * 1e6),
+                          stamp_ns, ranges);
+      ++stats_.faults.scans_delayed;
+      return false;
+  }
+  return false;
+}
+
+bool SimNode::offer_camera(std::int64_t stamp_ns, FaultAction fate) {
+  const std::span<const std::uint8_t> rgb(snapshot_.rgb);
+  switch (fate) {
+    case FaultAction::kPass:
+      return write_camera(stamp_ns, rgb);
+    case FaultAction::kDrop:
+      dds_->camera.inject_seq_gap(1);
+      ++stats_.faults.frames_dropped;
+      return false;
+    case FaultAction::kDelay:
+      if (delayed_frames_.full()) {
+        write_camera(delayed_frames_.front().stamp_ns, delayed_frames_.front().payload);
+        delayed_frames_.pop();
+        ++stats_.faults.released_early;
+      }
+      delayed_frames_.push(stamp_ns + static_cast<std::int64_t>(config_.fault.delay_ms * 1e6),
+                           stamp_ns, rgb);
+      ++stats_.faults.frames_delayed;
+      return false;
+  }
+  return false;
+}
+
+void SimNode::flush_delayed(std::int64_t now_ns) {
+  while (delayed_scans_.due(now_ns)) {
+    write_scan(delayed_scans_.front().stamp_ns, delayed_scans_.front().payload);
+    delayed_scans_.pop();
+  }
+  while (delayed_frames_.due(now_ns)) {
+    write_camera(delayed_frames_.front().stamp_ns, delayed_frames_.front().payload);
+    delayed_frames_.pop();
+  }
+}
+
+void SimNode::sleep_flushing(std::int64_t deadline_ns) {
+  for (;;) {
+    std::int64_t wake = deadline_ns;
+    if (auto r = delayed_scans_.next_release_ns()) wake = std::min(wake, *r);
+    if (auto r = delayed_frames_.next_release_ns()) wake = std::min(wake, *r);
+    sleep_until_monotonic_ns(wake);
+    flush_delayed(monotonic_ns());
+    if (wake >= deadline_ns) return;
+  }
 }
 
 void SimNode::publish_tick(bool repeat) {
@@ -128,19 +273,8 @@ void SimNode::publish_tick(bool repeat) {
     return ok;
   };
 
-  if (count_write(dds_->scan.publish([&](msg::LaserScan& s) {
-        const LaserConfig& lc = sim_.laser().config();
-        s.header().stamp_ns(stamp_ns);
-        s.angle_min_rad(0.0f);
-        s.angle_increment_rad(static_cast<float>(sim_.laser().angle_increment()));
-        s.range_min_m(static_cast<float>(lc.range_min_m));
-        s.range_max_m(static_cast<float>(lc.range_max_m));
-        s.count(static_cast<std::uint32_t>(lc.rays));
-        std::copy(snapshot_.ranges.begin(), snapshot_.ranges.end(), s.ranges_m().begin());
-      }),
-                  stats_.scans)) {
-    published |= msg::PUBLISHED_SCAN;
-  }
+  // A dropped or held-back sample is not listed in the tick's SimTick: nobody waits for it.
+  if (offer_scan(stamp_ns, snapshot_.scan_fate)) published |= msg::PUBLISHED_SCAN;
 
   if (count_write(dds_->pose.publish([&](msg::Pose2D& p) {
         p.header().stamp_ns(stamp_ns);
@@ -154,22 +288,8 @@ void SimNode::publish_tick(bool repeat) {
     published |= msg::PUBLISHED_POSE;
   }
 
-  if (snapshot_.has_frame) {
-    const CameraConfig& cc = sim_.camera().config();
-    // Copied into the middleware's loaned sample (shared memory with data-sharing).
-    if (count_write(dds_->camera.publish([&](msg::CameraFrame& f) {
-          f.header().stamp_ns(stamp_ns);
-          f.hfov_rad(static_cast<float>(cc.hfov_rad));
-          f.width(static_cast<std::uint16_t>(cc.width));
-          f.height(static_cast<std::uint16_t>(cc.height));
-          f.step_bytes(static_cast<std::uint16_t>(cc.width * 3));
-          f.encoding(msg::ENCODING_RGB8);
-          f.reserved(0);
-          std::copy(snapshot_.rgb.begin(), snapshot_.rgb.end(), f.data().begin());
-        }),
-                    stats_.frames)) {
-      published |= msg::PUBLISHED_CAMERA;
-    }
+  if (snapshot_.has_frame && offer_camera(stamp_ns, snapshot_.camera_fate)) {
+    published |= msg::PUBLISHED_CAMERA;
   }
 
   // A repeat's SimTick still lists the contacts it does not resend (wire/lockstep_resend.hpp),
@@ -227,7 +347,7 @@ void SimNode::print_status(bool force) {
   std::printf(
       "[bcnav-sim] t=%7.2fs tick=%-6llu published: scan %llu pose %llu camera %llu contact %llu "
       "clock %llu | drive %llu (dup %llu stale %llu future %llu invalid %llu lost %llu resets "
-      "%llu) | "
+      "%llu foreign %llu) | "
       "x=%.2f y=%.2f yaw=%.1fdeg v=%.2f w=%.2f contacts=%llu\n",
       t, static_cast<unsigned long long>(sim_.tick()),
       static_cast<unsigned long long>(stats_.scans), static_cast<unsigned long long>(stats_.poses),
@@ -237,8 +357,8 @@ void SimNode::print_status(bool force) {
       static_cast<unsigned long long>(cs.accepted), static_cast<unsigned long long>(cs.duplicates),
       static_cast<unsigned long long>(cs.stale), static_cast<unsigned long long>(cs.future),
       static_cast<unsigned long long>(cs.invalid), static_cast<unsigned long long>(cs.lost),
-      static_cast<unsigned long long>(cs.peer_resets), st.pose.x, st.pose.y,
-      st.pose.yaw * 180.0 / M_PI, st.forward_mps, st.yaw_rate_rps,
+      static_cast<unsigned long long>(cs.peer_resets), static_cast<unsigned long long>(cs.foreign),
+      st.pose.x, st.pose.y, st.pose.yaw * 180.0 / M_PI, st.forward_mps, st.yaw_rate_rps,
       static_cast<unsigned long long>(sim_.contacts_total()));
   std::fflush(stdout);
 }
@@ -274,6 +394,7 @@ void SimNode::run_lockstep(const std::atomic<bool>& stop) {
           std::printf("[bcnav-sim] controller restarted (new session) at tick %llu\n",
                       static_cast<unsigned long long>(current_tick_));
         }
+        report_foreign();
         if (answered_ || stop) break;
         const std::int64_t now = monotonic_ns();
         const int peers = dds_->drive.current();
@@ -326,7 +447,7 @@ void SimNode::run_realtime(const std::atomic<bool>& stop) {
       stats_.skipped_periods += static_cast<std::uint64_t>(missed);
       next += missed * period;
     }
-    sleep_until_monotonic_ns(next);
+    sleep_flushing(next);
 
     DriveInput cmd;
     std::int64_t received = -1;
@@ -337,6 +458,7 @@ void SimNode::run_realtime(const std::atomic<bool>& stop) {
       if (tracker_.take_reset_event()) {
         std::printf("[bcnav-sim] controller restarted (new session)\n");
       }
+      report_foreign();
     }
     const bool fresh =
         received >= 0 &&
@@ -369,6 +491,7 @@ NodeStats SimNode::run(const std::atomic<bool>& stop) {
   // process exits would lose the end of the run): give the reliable topics a moment to be
   // acknowledged by every matched reader, 1 s for all of them.
   dds_->wait_for_acknowledgments(std::chrono::seconds(1));
+  stats_.faults.pending_at_exit = delayed_scans_.size() + delayed_frames_.size();
   print_status(true);
   stats_.sim_s = static_cast<double>(sim_.stamp_ns()) * 1e-9;
   stats_.wall_s = static_cast<double>(monotonic_ns() - start) * 1e-9;

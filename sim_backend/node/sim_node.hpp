@@ -11,10 +11,12 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "sim_backend/node/command_tracker.hpp"
+#include "sim_backend/node/fault_injection.hpp"
 #include "sim_backend/simulation/simulation.hpp"
 
 namespace bcnav::wire {
@@ -36,6 +38,9 @@ struct NodeConfig {
   double peer_wait_s = 2.0;        // lockstep: wait this long for readers before tick 0
   int min_readers = 1;             // lockstep: readers each sensor topic needs before tick 0
                                    // (2 = the controller and a recorder: nothing is missed)
+  std::string secure_dir{};        // DDS-Security folder (the "sim" identity); empty: security off
+  FaultConfig fault;               // dropped and delayed scan and camera samples (delays:
+                                   // realtime only; lockstep has no wall time to be late in)
 };
 
 struct NodeStats {
@@ -52,6 +57,7 @@ struct NodeStats {
   std::uint64_t failed_writes = 0;
   std::uint64_t command_timeouts = 0;  // realtime: times the watchdog stopped the robot
   CommandStats commands;
+  FaultStats faults;
   double sim_s = 0.0;
   double wall_s = 0.0;
 };
@@ -75,7 +81,22 @@ class SimNode {
   // last period), then SimTick. A repeat republishes the very same samples: sensing again
   // would draw new sensor noise and break lockstep determinism.
   void publish_tick(bool repeat);
+  // The tick's scan or camera sample through the fault injection, by its fate (drawn in
+  // sense(), so a lockstep resend shares the original's): written, dropped (its seq consumed)
+  // or held back in its ring. True when it was written now.
+  bool offer_scan(std::int64_t stamp_ns, FaultAction fate);
+  bool offer_camera(std::int64_t stamp_ns, FaultAction fate);
+  bool write_scan(std::int64_t stamp_ns, std::span<const float> ranges);
+  bool write_camera(std::int64_t stamp_ns, std::span<const std::uint8_t> rgb);
+  // Writes the held-back samples whose time has come.
+  void flush_delayed(std::int64_t now_ns);
+  // Realtime: sleeps until `deadline_ns`, waking for each held-back sample's release on the way.
+  void sleep_flushing(std::int64_t deadline_ns);
   void on_command(const DriveInput& cmd);  // DDS listener thread
+  // Now and the drive writers matched, for the tracker's ownership rule (listener thread).
+  Arrival arrival() const;
+  // Says once that a second controller's commands are refused (mutex_ held).
+  void report_foreign();
   void print_status(bool force);
   bool done() const;
 
@@ -83,6 +104,7 @@ class SimNode {
   NodeConfig config_;
   std::uint32_t session_;
   std::unique_ptr<wire::SimEndpoints> dds_;  // DDS types stay out of this header
+  std::atomic<bool> dds_ready_{false};       // dds_ is set: the listener may read its counts
   NodeStats stats_;
 
   // The current tick's sensor readings, sized once at construction.
@@ -92,7 +114,13 @@ class SimNode {
     bool has_frame = false;
     std::vector<std::uint8_t> rgb;
     RobotState state;
+    FaultAction scan_fate = FaultAction::kPass;  // drawn once per tick: resends keep it
+    FaultAction camera_fate = FaultAction::kPass;
   } snapshot_;
+  FaultDecider scan_faults_;
+  FaultDecider camera_faults_;
+  DelayRing<float> delayed_scans_;
+  DelayRing<std::uint8_t> delayed_frames_;
   double next_print_s_ = 0.0;
 
   // Shared with the DDS listener thread.

@@ -330,6 +330,11 @@ void Camera::render(const Pose2& pose, std::span<std::uint8_t> rgb) {
     throw std::invalid_argument("camera: image buffer has " + std::to_string(rgb.size()) +
                                 " bytes, need " + std::to_string(bytes()));
   }
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+    throw std::invalid_argument("camera: the pose is not finite (x " + std::to_string(pose.x) +
+                                ", y " + std::to_string(pose.y) + ", yaw " +
+                                std::to_string(pose.yaw) + ")");
+  }
   const int W = config_.width;
   const int H = config_.height;
   const double cyaw = std::cos(pose.yaw);

@@ -327,6 +327,11 @@ cv::Mat3b read_image(const TextureSpec& spec) {
   if (bgr.empty() || bgr.type() != CV_8UC3) {
     fail(spec, "cannot read image file '" + spec.image_path + "' (missing or not an image)");
   }
+  if (bgr.cols > kMaxImageTilePx || bgr.rows > kMaxImageTilePx) {
+    fail(spec, "image file '" + spec.image_path + "' is " + std::to_string(bgr.cols) + " x " +
+                   std::to_string(bgr.rows) + " pixels; an image tile has at most " +
+                   std::to_string(kMaxImageTilePx) + " pixels per side");
+  }
   cv::Mat3b tile;
   cv::cvtColor(bgr, tile, cv::COLOR_BGR2RGB);
   return tile;

@@ -73,4 +73,8 @@ bool texture_kind_from_string(std::string_view name, TextureKind& kind);
 // Side length in pixels of a procedural tile.
 inline constexpr int kProceduralTilePx = 256;
 
+// The largest side of an image tile, pixels: a bigger image is refused (its mip chain alone
+// would take more than 90 MB).
+inline constexpr int kMaxImageTilePx = 4096;
+
 }  // namespace bcnav::sim

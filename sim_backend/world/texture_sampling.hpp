@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -64,8 +65,13 @@ bool sample_tile(const cv::Mat3b& tile, const TilePlacement& placement, double u
 
 namespace detail {
 
-// The fractional part of x in [0, 1), for |x| < 2^63.
+// The fractional part of x in [0, 1); 0 where |x| >= 2^52 (from there on every double is a
+// whole number) and where x is not finite, so that no coordinate, however far, can index
+// outside a tile.
 inline double fract(double x) {
+  if (!(std::abs(x) < 0x1p52)) {
+    return 0.0;
+  }
   const double t = static_cast<double>(static_cast<long long>(x));
   const double f = x - t;
   return f < 0.0 ? f + 1.0 : f;
@@ -88,7 +94,7 @@ inline float fast_log2(float x) {
 }  // namespace detail
 
 // Where surface coordinate u_m (v_m) falls along the tile's width (height), as a fraction in
-// [0, 1) from its left (top) edge. For |coordinate / tile length| < 2^63.
+// [0, 1) from its left (top) edge (0 beyond 2^52 tile lengths, and where it is not finite).
 inline float tile_fraction_u(const TilePlacement& p, double u_m) {
   return static_cast<float>(detail::fract(u_m * p.per_u_m));
 }

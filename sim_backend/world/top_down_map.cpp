@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 #include <string>
 
 namespace bcnav::sim {
@@ -12,6 +13,7 @@ namespace bcnav::sim {
 namespace {
 
 constexpr int kLegendPx = 44;
+constexpr int kMaxMapPx = 8192;  // per side: 200 MB of BGR already, and the floor mask as much
 constexpr int kMinLegendWidthPx = 300;
 const cv::Scalar kBackground(245, 245, 245);
 const cv::Scalar kInk(30, 30, 30);
@@ -132,8 +134,18 @@ cv::Mat3b render_top_down_map(const World& world, const MapStyle& style,
                               const std::vector<Pose2>& path) {
   const Eigen::Vector4d bb = world.bounds();
   const double ppm = style.pixels_per_m;
-  const int map_w = static_cast<int>(std::ceil((bb[2] - bb[0]) * ppm)) + 2 * style.margin_px + 1;
-  const int map_h = static_cast<int>(std::ceil((bb[3] - bb[1]) * ppm)) + 2 * style.margin_px + 1;
+  const double span_w = std::ceil((bb[2] - bb[0]) * ppm) + 2.0 * style.margin_px + 1.0;
+  const double span_h = std::ceil((bb[3] - bb[1]) * ppm) + 2.0 * style.margin_px + 1.0;
+  if (!(span_w <= kMaxMapPx && span_h <= kMaxMapPx && ppm > 0.0)) {
+    char why[160];
+    std::snprintf(why, sizeof why,
+                  "top-down map: %.0f x %.0f pixels at %g pixels per metre is more than %d per "
+                  "side; use fewer pixels per metre",
+                  span_w, span_h, ppm, kMaxMapPx);
+    throw std::invalid_argument(why);
+  }
+  const int map_w = static_cast<int>(span_w);
+  const int map_h = static_cast<int>(span_h);
   const int width = style.draw_legend ? std::max(map_w, kMinLegendWidthPx) : map_w;
   const int height = map_h + (style.draw_legend ? kLegendPx : 0);
   cv::Mat3b img(height, width);

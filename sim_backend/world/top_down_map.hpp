@@ -16,7 +16,8 @@ struct MapStyle {
   bool draw_legend = true;  // world name and scale bar
 };
 
-// BGR image ready for cv::imwrite. World +y (North) is up in the image.
+// BGR image ready for cv::imwrite. World +y (North) is up in the image. Throws
+// std::invalid_argument when the map would have more than 8192 pixels on a side.
 cv::Mat3b render_top_down_map(const World& world, const MapStyle& style = {},
                               const std::vector<Pose2>& path = {});
 

@@ -27,6 +27,24 @@ namespace fs = std::filesystem;
 constexpr double kMinLength = 1e-3;  // metres: shorter walls, sizes and radii are refused
 constexpr double kDefaultRobotRadius = 0.25;
 constexpr std::size_t kMaxLights = 8;
+
+// The ranges of every number and count (docs/world-format.md, "Ranges"). A world is a building
+// a robot of a few decimetres drives in: it lies within 1 km of the origin, under a ceiling of
+// at most 100 m. Within these, every quantity the sensors derive stays finite (a texture
+// coordinate of at most 10^6 tiles, light levels far from float overflow), and a camera frame
+// costs at most about 10^4 crossings per column.
+constexpr double kMaxCoordinate = 1000.0;     // |x| and |y| of every point, metres
+constexpr double kMaxCeiling = 100.0;         // ceiling_height (so every height), metres
+constexpr double kMaxRobotRadius = 10.0;      // metres
+constexpr double kMaxBoxSide = 1000.0;        // metres
+constexpr double kMaxCylinderRadius = 500.0;  // metres
+constexpr double kMaxTile = 1000.0;           // metres
+constexpr double kMaxYawDeg = 360.0;          // |yaw_deg|
+constexpr double kMaxLightLevel = 10.0;       // ambient and colour channels (1: white)
+constexpr double kMaxIntensity = 1e4;         // a point light's irradiance at 1 m
+constexpr std::size_t kMaxSurfaces = 10000;   // walls (polygon edges) + boxes + cylinders
+constexpr std::size_t kMaxTextures = 64;
+constexpr std::size_t kMaxSpawns = 1000;
 constexpr double kPi = 3.14159265358979323846;
 
 std::string fmt(double v) {
@@ -91,11 +109,11 @@ class Loader {
       w.test_world = role == "test";
     }
     if (auto f = m.get("ceiling_height")) {
-      w.ceiling_height = length(*f);
+      w.ceiling_height = length(*f, kMaxCeiling);
     }
     w.robot_radius = kDefaultRobotRadius;
     if (auto f = m.get("robot_radius")) {
-      w.robot_radius = length(*f);
+      w.robot_radius = length(*f, kMaxRobotRadius);
     }
 
     read_textures(m.need("textures"), w);
@@ -125,13 +143,38 @@ class Loader {
   }
 
  private:
-  // A length, size or radius: at least 1 mm.
-  double length(const YamlField& f) const {
+  // A length, size or radius: at least 1 mm, at most `max` metres.
+  double length(const YamlField& f, double max) const {
     const double v = r_.number(f);
+    const std::string range = "from " + format_number(kMinLength) + " to " + format_number(max) +
+                              " m, got " + format_number(v);
     if (!(v >= kMinLength)) {
-      r_.fail(f, "must be a positive number of metres (at least 1 mm), got " + fmt(v));
+      r_.fail(f, "must be a positive number of metres (at least 1 mm): " + range);
+    }
+    if (!(v <= max)) {
+      r_.fail(f, "must be " + range);
     }
     return v;
+  }
+
+  // A point [x, y] of the world: both within kMaxCoordinate of the origin.
+  Eigen::Vector2d point(const YamlField& f) const {
+    return r_.point(f, -kMaxCoordinate, kMaxCoordinate, " m");
+  }
+
+  // An angle in degrees, as radians.
+  double yaw(const YamlField& f) const {
+    return r_.number(f, -kMaxYawDeg, kMaxYawDeg, " deg") * kPi / 180.0;
+  }
+
+  // Room for `more` surfaces (walls, boxes, cylinders) in `w`, else a refusal at `f`.
+  void need_room(const YamlField& f, const World& w, std::size_t more) const {
+    const std::size_t n = w.walls.size() + w.boxes.size() + w.cylinders.size() + more;
+    if (n > kMaxSurfaces) {
+      r_.fail(f, "too many surfaces: a world has at most " + std::to_string(kMaxSurfaces) +
+                     " walls (each polygon edge one), boxes and cylinders; this one would have " +
+                     std::to_string(n));
+    }
   }
 
   void check_version(const YamlField& top) {
@@ -155,6 +198,10 @@ class Loader {
     if (!f.node.IsMap() || f.node.size() == 0) {
       r_.fail(f,
               "expected a map from texture names to texture specs, got " + describe_yaml(f.node));
+    }
+    if (f.node.size() > kMaxTextures) {
+      r_.fail(f, "at most " + std::to_string(kMaxTextures) + " textures, got " +
+                     std::to_string(f.node.size()));
     }
     for (auto it = f.node.begin(); it != f.node.end(); ++it) {
       const int key_line = yaml_line(it->first);
@@ -188,7 +235,7 @@ class Loader {
         }
       }
       if (auto sf = tm.get("tile")) {
-        spec.tile_m = length(*sf);
+        spec.tile_m = length(*sf, kMaxTile);
       }
       if (auto sf = tm.get("seed")) {
         spec.seed = static_cast<std::uint32_t>(r_.integer(*sf, 0, 0xffffffffL));
@@ -240,7 +287,7 @@ class Loader {
   }
 
   double height(const YamlField& f, const World& w) const {
-    const double h = length(f);
+    const double h = length(f, kMaxCeiling);
     if (h > w.ceiling_height + 1e-9) {
       r_.fail(f, "height " + fmt(h) + " m is above the ceiling (" + fmt(w.ceiling_height) + " m)");
     }
@@ -264,11 +311,12 @@ class Loader {
           r_.fail(pf, std::string(closed ? "a closed" : "an open") + " polygon needs at least " +
                           std::to_string(need) + " points, got " + std::to_string(pts.size()));
         }
+        const std::size_t edges = closed ? pts.size() : pts.size() - 1;
+        need_room(pf, w, edges);
         std::vector<Eigen::Vector2d> p;
         for (const YamlField& pt : pts) {
-          p.push_back(r_.point(pt));
+          p.push_back(point(pt));
         }
-        const std::size_t edges = closed ? p.size() : p.size() - 1;
         for (std::size_t i = 0; i < edges; ++i) {
           const std::size_t j = (i + 1) % p.size();
           const double len = (p[j] - p[i]).norm();
@@ -291,8 +339,9 @@ class Loader {
         if (!m.has("from") && !m.has("to")) {
           r_.fail(e, "a wall needs 'from' and 'to', or 'polygon'");
         }
-        const Eigen::Vector2d a = r_.point(m.need("from"));
-        const Eigen::Vector2d b = r_.point(m.need("to"));
+        need_room(e, w, 1);
+        const Eigen::Vector2d a = point(m.need("from"));
+        const Eigen::Vector2d b = point(m.need("to"));
         const double len = (b - a).norm();
         if (len < kMinLength) {
           r_.fail(e, "zero-length wall: 'from' and 'to' are " + fmt(len * 1000.0) +
@@ -306,17 +355,23 @@ class Loader {
   void read_boxes(const YamlField& f, World& w) {
     for (const YamlField& e : r_.list(f)) {
       const YamlReader::Map m(r_, e, {"center", "size", "yaw_deg", "height", "texture"});
+      need_room(e, w, 1);
       Box b;
-      b.center = r_.point(m.need("center"));
+      b.center = point(m.need("center"));
       const YamlField sf = m.need("size");
       const auto size = r_.numbers(sf, 2);
+      const std::string got = "from " + format_number(kMinLength) + " to " +
+                              format_number(kMaxBoxSide) + " m, got [" + format_number(size[0]) +
+                              ", " + format_number(size[1]) + "]";
       if (!(size[0] >= kMinLength && size[1] >= kMinLength)) {
-        r_.fail(sf, "box sizes must be positive (at least 1 mm), got [" + fmt(size[0]) + ", " +
-                        fmt(size[1]) + "]");
+        r_.fail(sf, "box sizes must be positive (at least 1 mm): " + got);
+      }
+      if (!(size[0] <= kMaxBoxSide && size[1] <= kMaxBoxSide)) {
+        r_.fail(sf, "box sizes must be " + got);
       }
       b.size = {size[0], size[1]};
       if (auto yf = m.get("yaw_deg")) {
-        b.yaw = r_.number(*yf) * kPi / 180.0;
+        b.yaw = yaw(*yf);
       }
       b.height = height(m.need("height"), w);
       b.texture = texture_ref(m.need("texture"));
@@ -328,9 +383,10 @@ class Loader {
   void read_cylinders(const YamlField& f, World& w) {
     for (const YamlField& e : r_.list(f)) {
       const YamlReader::Map m(r_, e, {"center", "radius", "height", "texture"});
+      need_room(e, w, 1);
       Cylinder c;
-      c.center = r_.point(m.need("center"));
-      c.radius = length(m.need("radius"));
+      c.center = point(m.need("center"));
+      c.radius = length(m.need("radius"), kMaxCylinderRadius);
       c.height = height(m.need("height"), w);
       c.texture = texture_ref(m.need("texture"));
       c.source.line = e.line;
@@ -341,10 +397,7 @@ class Loader {
   void read_lights(const YamlField& f, World& w) {
     const YamlReader::Map m(r_, f, {"ambient", "points"});
     if (auto af = m.get("ambient")) {
-      w.lighting.ambient = r_.vec3(*af);
-      if (w.lighting.ambient.minCoeff() < 0.0) {
-        r_.fail(*af, "ambient light cannot be negative");
-      }
+      w.lighting.ambient = r_.vec3(*af, 0.0, kMaxLightLevel, "");
     }
     if (auto pf = m.get("points")) {
       const std::vector<YamlField> pts = r_.list(*pf);
@@ -356,22 +409,20 @@ class Loader {
         const YamlReader::Map lm(r_, e, {"position", "intensity", "color"});
         PointLight l;
         const YamlField posf = lm.need("position");
-        l.position = r_.vec3(posf);
+        l.position = r_.vec3(posf, -kMaxCoordinate, kMaxCoordinate, " m");
         if (!(l.position.z() > 0.0 && l.position.z() <= w.ceiling_height)) {
           r_.fail(posf, "a light must hang above the floor and not above the ceiling (z in (0, " +
                             fmt(w.ceiling_height) + "]), got z = " + fmt(l.position.z()));
         }
         if (auto inf = lm.get("intensity")) {
           l.intensity = r_.number(*inf);
-          if (!(l.intensity > 0.0)) {
-            r_.fail(*inf, "intensity must be positive, got " + fmt(l.intensity));
+          if (!(l.intensity > 0.0 && l.intensity <= kMaxIntensity)) {
+            r_.fail(*inf, "intensity must be positive, at most " + format_number(kMaxIntensity) +
+                              ", got " + format_number(l.intensity));
           }
         }
         if (auto cf = lm.get("color")) {
-          l.color = r_.vec3(*cf);
-          if (l.color.minCoeff() < 0.0) {
-            r_.fail(*cf, "a light colour cannot be negative");
-          }
+          l.color = r_.vec3(*cf, 0.0, kMaxLightLevel, "");
         }
         w.lighting.lights.push_back(l);
       }
@@ -383,13 +434,17 @@ class Loader {
     if (items.empty()) {
       r_.fail(f, "no spawns: a world needs at least one spawn pose");
     }
+    if (items.size() > kMaxSpawns) {
+      r_.fail(f, "at most " + std::to_string(kMaxSpawns) + " spawns, got " +
+                     std::to_string(items.size()));
+    }
     for (const YamlField& e : items) {
       const YamlReader::Map m(r_, e, {"x", "y", "yaw_deg"});
       Pose2 p;
-      p.x = r_.number(m.need("x"));
-      p.y = r_.number(m.need("y"));
+      p.x = r_.number(m.need("x"), -kMaxCoordinate, kMaxCoordinate, " m");
+      p.y = r_.number(m.need("y"), -kMaxCoordinate, kMaxCoordinate, " m");
       if (auto yf = m.get("yaw_deg")) {
-        p.yaw = r_.number(*yf) * kPi / 180.0;
+        p.yaw = yaw(*yf);
       }
       w.spawns.push_back(p);
       spawn_fields_.push_back(e);

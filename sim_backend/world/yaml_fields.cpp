@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 #include <string_view>
 #include <utility>
 
@@ -31,6 +32,13 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 }  // namespace
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
 
 int yaml_line(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
@@ -229,6 +237,30 @@ Eigen::Vector2d YamlReader::point(const YamlField& f) const {
 Eigen::Vector3d YamlReader::vec3(const YamlField& f) const {
   const auto v = numbers(f, 3);
   return {v[0], v[1], v[2]};
+}
+
+double YamlReader::number(const YamlField& f, double min, double max, std::string_view unit) const {
+  const double v = number(f);
+  if (!(v >= min && v <= max)) {
+    fail(f, "must be from " + format_number(min) + " to " + format_number(max) + std::string(unit) +
+                ", got " + format_number(v));
+  }
+  return v;
+}
+
+Eigen::Vector2d YamlReader::point(const YamlField& f, double min, double max,
+                                  std::string_view unit) const {
+  (void)numbers(f, 2);  // the shape first: "a list of 2 numbers"
+  const std::vector<YamlField> items = list(f);
+  return {number(items[0], min, max, unit), number(items[1], min, max, unit)};
+}
+
+Eigen::Vector3d YamlReader::vec3(const YamlField& f, double min, double max,
+                                 std::string_view unit) const {
+  (void)numbers(f, 3);
+  const std::vector<YamlField> items = list(f);
+  return {number(items[0], min, max, unit), number(items[1], min, max, unit),
+          number(items[2], min, max, unit)};
 }
 
 cv::Vec3b YamlReader::color(const YamlField& f) const {

@@ -18,6 +18,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bcnav::sim {
@@ -39,6 +40,9 @@ YamlField yaml_entry(std::string path, const YAML::Node& key, const YAML::Node& 
 
 // A node as messages show it: "nothing", "'the text'", "a list", "a map".
 std::string describe_yaml(const YAML::Node& n);
+
+// A number as refusals show it: up to 10 significant digits ("1000.5", "1e+20").
+std::string format_number(double v);
 
 // "a, b, c".
 std::string comma_separated(const std::vector<std::string>& items);
@@ -82,6 +86,11 @@ class YamlReader {
   std::vector<double> numbers(const YamlField& f, std::size_t n) const;  // a list of n
   Eigen::Vector2d point(const YamlField& f) const;                       // [x, y]
   Eigen::Vector3d vec3(const YamlField& f) const;                        // [x, y, z]
+  // The same, each number from min to max (inclusive), else "PATH: must be from MIN to MAX
+  // UNIT, got V" on the number itself (a list's item: "PATH[i]"). `unit` is " m", " deg", "".
+  double number(const YamlField& f, double min, double max, std::string_view unit) const;
+  Eigen::Vector2d point(const YamlField& f, double min, double max, std::string_view unit) const;
+  Eigen::Vector3d vec3(const YamlField& f, double min, double max, std::string_view unit) const;
   cv::Vec3b color(const YamlField& f) const;  // [r, g, b], integers from 0 to 255
 
  private:

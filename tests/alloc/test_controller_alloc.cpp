@@ -18,6 +18,7 @@
 #include "sim_backend/simulation/simulation.hpp"
 #include "tests/support/alloc_counter.hpp"
 #include "tests/support/programs.hpp"
+#include "tests/support/test_learners.hpp"
 
 namespace bcnav::test {
 namespace {
@@ -43,41 +44,11 @@ struct Variant {
   bool replay = false;  // the ConvNet (64 px) trained from a replay buffer with augmentation
 };
 
-constexpr int kReplayPixels = 64;
-
 std::unique_ptr<control::Learner> make_learner(const Variant& v) {
-  nn::NetworkOptions no;
-  no.seed = 2;
-  const bool int8 = v.inference == control::Inference::kInt8;
-  if (v.replay) {
-    nn::ModelOptions mo;
-    mo.network = no;
-    mo.conv.batch = 8;
-    mo.conv.optimizer.ema = 0.99f;
-    mo.conv_input = kReplayPixels;
-    control::ReplayOptions ro;
-    ro.buffer.capacity = 40;  // fills during the warm-up: the reservoir's replacement runs too
-    ro.batch = 8;
-    ro.updates = 2;
-    ro.augment = learn::default_augment();
-    auto replay = [&] {
-      return std::make_unique<control::ReplayTrainer>(
-          ro, std::size_t(kReplayPixels) * kReplayPixels * 3, 8, true);
-    };
-    auto master = nn::make_model(nn::Shape::kConv, 8, mo);
-    if (!v.threaded_learner) {
-      return std::make_unique<control::InlineLearner>(std::move(master), int8, replay());
-    }
-    std::array<std::unique_ptr<nn::Model>, 3> spares;
-    for (auto& sp : spares) sp = nn::make_model(nn::Shape::kConv, 8, mo);
-    return std::make_unique<control::ThreadedLearner>(std::move(master), std::move(spares), int8,
-                                                      std::function<void()>{}, replay());
-  }
-  auto master = nn::make_model(nn::Shape::kPaper, 8, no);
-  if (!v.threaded_learner) return std::make_unique<control::InlineLearner>(std::move(master), int8);
-  std::array<std::unique_ptr<nn::Model>, 3> spares;
-  for (auto& s : spares) s = nn::make_model(nn::Shape::kPaper, 8, no);
-  return std::make_unique<control::ThreadedLearner>(std::move(master), std::move(spares), int8);
+  return make_test_learner({.int8 = v.inference == control::Inference::kInt8,
+                            .threaded = v.threaded_learner,
+                            .replay = v.replay,
+                            .replay_capacity = 40});  // fills in the warm-up: replacement runs
 }
 
 // Runs warm-up then the measured ticks on this thread; returns the allocations of the latter.

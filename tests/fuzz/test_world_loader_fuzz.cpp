@@ -1,7 +1,9 @@
 // Mutation fuzzing of the world loader: every built-in world file, damaged in thousands of
 // seeded ways, must load or be refused with a WorldError that names the file and a line
-// inside it. Any other exception, a crash or a hang is a failure. Deterministic for a seed,
-// so a failure reproduces; BCNAV_FUZZ_ITERATIONS runs it longer.
+// inside it; every damaged world that still loads must then survive the sensors - laser scans
+// from a few poses with finite ranges within the laser's limits, and small camera frames
+// (world_sense.hpp). Any other exception, a crash or a hang is a failure. Deterministic for a
+// seed, so a failure reproduces; BCNAV_FUZZ_ITERATIONS runs it longer.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "sim_backend/world/world_loader.hpp"
+#include "tests/fuzz/world_sense.hpp"
 
 namespace bcnav::sim {
 namespace {
@@ -53,6 +56,11 @@ std::string mutate(const std::string& text, std::mt19937& rng) {
                                                   "0",
                                                   "-1",
                                                   "1e308",
+                                                  "1e20",
+                                                  "-1000",
+                                                  "1000",
+                                                  "0.001",
+                                                  "1e-9",
                                                   "nan",
                                                   ".inf",
                                                   "-.inf",
@@ -121,6 +129,8 @@ TEST(WorldLoaderFuzz, DamagedWorldFilesLoadOrFailWithFileAndLine) {
       try {
         const World w = load_world_string(damaged, name + ".fuzz.yaml", worlds_dir());
         EXPECT_FALSE(w.spawns.empty()) << name << " iteration " << i;
+        EXPECT_EQ(test::sense_world(w), "") << name << " iteration " << i << "\n--- input ---\n"
+                                            << damaged;
         ++loaded;
       } catch (const WorldError& e) {
         ++refused;

@@ -3,7 +3,8 @@
 //    contact, the network learns, and a second run gives bit-identical drive commands;
 //  - real time: both follow the wall clock, the learner trains on its own thread and hands
 //    weights over, and the loop keeps its period;
-//  - a lost simulation stops the robot and the status says why.
+//  - a lost simulation stops the robot and the status says why;
+//  - a second controller on the domain is refused while the first drives.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -240,6 +241,59 @@ TEST(ControllerRealtime, FollowsTheWallClockWithTheLearnerOnItsOwnThread) {
   EXPECT_LT(json_int(stats, "failsafe_ticks"), 100) << stats << read_file(clog);
   EXPECT_LE(json_int(stats, "failsafe_events"), 2) << stats << read_file(clog);
   EXPECT_TRUE(std::isfinite(json_number(stats, "mean_frame_loss"))) << stats;
+}
+
+// Polls `path` until its text matches `pattern`; false on timeout.
+bool log_matches(const std::string& path, const std::regex& pattern,
+                 std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (std::regex_search(read_file(path), pattern)) return true;
+    std::this_thread::sleep_for(100ms);
+  }
+  return false;
+}
+
+// A second controller started by mistake on the same domain: the simulation keeps following
+// the one that drives, refuses the other's commands and says so; once the first has gone, a
+// newcomer takes the drive (a restart).
+TEST(ControllerRealtime, ASecondControllerIsRefusedWhileTheFirstDrives) {
+  const int domain = test::test_domain(49);
+  const std::string d = std::to_string(domain);
+  const std::string slog = temp_path("second_sim.log");
+  const std::string sstats = temp_path("second_sim.json");
+  Child sim = start_program("bcnav-sim",
+                            {"--domain", d, "--clock", "realtime", "--duration", "60",
+                             "--print-every", "1", "--stats", sstats},
+                            slog);
+  Child first = start_program(
+      "bcnav-controller",
+      {"--domain", d, "--clock", "realtime", "--duration", "18", "--print-every", "0"},
+      temp_path("second_first.log"));
+  // The first one drives before the second one starts.
+  ASSERT_TRUE(log_matches(slog, std::regex("drive [1-9]"), 60s)) << read_file(slog);
+  Child second =
+      start_program("bcnav-controller",
+                    {"--domain", d, "--clock", "realtime", "--duration", "6", "--print-every", "0"},
+                    temp_path("second_second.log"));
+  EXPECT_EQ(second.wait(60s), 0) << read_file(temp_path("second_second.log"));
+  EXPECT_TRUE(test::log_shows(slog, {"a second controller"}, 5s)) << read_file(slog);
+  EXPECT_EQ(first.wait(60s), 0) << read_file(temp_path("second_first.log"));
+  // The first has gone: a newcomer takes over.
+  Child third =
+      start_program("bcnav-controller",
+                    {"--domain", d, "--clock", "realtime", "--duration", "3", "--print-every", "0"},
+                    temp_path("second_third.log"));
+  EXPECT_EQ(third.wait(60s), 0) << read_file(temp_path("second_third.log"));
+  EXPECT_TRUE(test::log_shows(slog, {"controller restarted"}, 5s)) << read_file(slog);
+  sim.signal(SIGTERM);
+  ASSERT_EQ(sim.wait(20s), 0) << read_file(slog);
+  const std::string stats = read_file(sstats);
+  std::printf("[second-controller] sim commands: %s\n",
+              stats.substr(stats.find("\"commands\"")).substr(0, 200).c_str());
+  // The second one's commands once it had discovered the simulation (up to 6 s of them).
+  EXPECT_GT(json_int(stats, "foreign"), 0) << stats;
+  EXPECT_EQ(json_int(stats, "peer_resets"), 1) << stats << read_file(slog);  // the third only
 }
 
 TEST(ControllerSignals, SigtermStopsCleanlyAndSavesTheWeights) {

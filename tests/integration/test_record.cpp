@@ -1,14 +1,17 @@
 // bcnav-record against the real simulation: what it records is what was published (counted by
 // bcnav-sim, decoded independently by Node.js with @mcap/core and the embedded IDL schemas,
 // compared field by field with what this test received itself); a recorder killed with SIGKILL
-// leaves complete chunks that the project's reader recovers; topic selection; a domain with
-// nothing on it.
+// leaves complete chunks that the project's reader recovers; a recorder whose disk fills up
+// stops with a clear error and leaves complete chunks, while the simulation and the controller
+// drive on; topic selection; a domain with nothing on it.
 #include <gtest/gtest.h>
+#include <sys/mount.h>
 
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -91,7 +94,10 @@ TEST(Record, LockstepRunIsRecordedCompletelyAndDecodesIndependently) {
   std::mutex mutex;
   std::map<std::uint64_t, ScanSeen> scans;
   std::map<std::uint64_t, PoseSeen> poses;
-  wire::Participant participant({.domain = domain, .name = "record-test"});
+  wire::ParticipantOptions options;
+  options.domain = domain;
+  options.name = "record-test";
+  wire::Participant participant(options);
   wire::Reader<msg::LaserScanPubSubType> scan_reader(
       participant, wire::TopicId::kScan,
       [&](const msg::LaserScan& s, const wire::dds::SampleInfo&) {
@@ -226,6 +232,118 @@ TEST(Record, KilledRecorderLeavesCompleteChunksThatAreRecovered) {
   // Chunks close every second of log time, so at most the last ~1 s of the 4 s is lost.
   EXPECT_GE(scans, 40u);
   EXPECT_EQ(decoded, scans);
+}
+
+// A small tmpfs mounted on a folder for as long as it lives (unmounted however the test ends).
+class SmallDisk {
+ public:
+  SmallDisk(const std::string& dir, const std::string& size) : dir_(dir) {
+    std::filesystem::create_directories(dir);
+    const std::string options = "size=" + size;
+    if (mount("bcnav-test-disk", dir.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+      error_ = std::string("cannot mount a tmpfs on ") + dir + ": " + std::strerror(errno) +
+               " (needs root or CAP_SYS_ADMIN)";
+    }
+  }
+  ~SmallDisk() {
+    if (error_.empty()) umount2(dir_.c_str(), MNT_DETACH);
+  }
+  SmallDisk(const SmallDisk&) = delete;
+  SmallDisk& operator=(const SmallDisk&) = delete;
+  const std::string& error() const { return error_; }
+
+ private:
+  std::string dir_;
+  std::string error_;
+};
+
+TEST(Record, AFullDiskStopsTheRecorderWithAClearErrorAndKeepsCompleteChunks) {
+  const std::string dir = temp_path("record_full");
+  SmallDisk disk(dir + "/disk", "8m");
+  if (!disk.error().empty()) GTEST_SKIP() << disk.error();
+  const std::string file = dir + "/disk/full.mcap";
+  const std::string d = std::to_string(test::test_domain());
+  // Real time, the whole stack: the recorder must be the only one to notice the full disk.
+  Child sim = start_program(
+      "bcnav-sim", {"--clock", "realtime", "--domain", d, "--quiet", "--stats", dir + "/sim.json"},
+      dir + "/sim.log");
+  Child controller = start_program("bcnav-controller",
+                                   {"--clock", "realtime", "--domain", d, "--print-every", "0",
+                                    "--stats", dir + "/controller.json"},
+                                   dir + "/controller.log");
+  // Uncompressed, the camera alone is 2 MB/s: 8 MiB fill up within seconds.
+  Child rec = start_program(
+      "bcnav-record",
+      {"-o", file, "--domain", d, "--compression", "none", "--stats", dir + "/rec.json"},
+      dir + "/rec.log");
+  const auto started = std::chrono::steady_clock::now();
+  const std::optional<int> rc = rec.wait(120s);
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  ASSERT_TRUE(rc.has_value()) << "bcnav-record did not stop on a full disk\n" << rec.log_tail(20);
+  const std::string rec_log = read_file(dir + "/rec.log");
+  std::printf("%s\n", rec_log.c_str());
+  EXPECT_EQ(*rc, 1) << rec_log;
+  EXPECT_NE(rec_log.find("cannot write " + file + ": No space left on device"), std::string::npos)
+      << rec_log;
+
+  // The others drive on: still running a while after, and stopping cleanly when asked.
+  std::this_thread::sleep_for(2s);
+  EXPECT_FALSE(sim.poll()) << "bcnav-sim stopped: " << sim.describe_status() << sim.log_tail();
+  EXPECT_FALSE(controller.poll()) << "bcnav-controller stopped: " << controller.describe_status()
+                                  << controller.log_tail();
+  controller.signal(SIGINT);
+  EXPECT_EQ(controller.wait(30s), 0) << controller.log_tail();
+  sim.signal(SIGINT);
+  EXPECT_EQ(sim.wait(30s), 0) << sim.log_tail();
+  const std::string cstats = read_file(dir + "/controller.json");
+  // Held at start-up until discovery matched (as in ControllerRealtime), never after.
+  EXPECT_LE(json_int(cstats, "failsafe_events"), 2) << cstats << controller.log_tail();
+
+  // The file: every complete chunk reads, every scan in it decodes, and it ends where the last
+  // complete chunk ends (the one that did not fit was cut off).
+  const std::string stats = read_file(dir + "/rec.json");
+  mcap::Reader reader(file);
+  std::uint64_t messages = 0;
+  std::uint64_t scans = 0;
+  std::uint64_t decoded = 0;
+  reader.read([&](const mcap::MessageView& m) {
+    ++messages;
+    const mcap::Channel* c = reader.channel(m.channel_id);
+    if (c == nullptr || c->topic != "bcnav/scan") return true;
+    ++scans;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(
+        static_cast<std::uint32_t>(m.data.size()));
+    std::copy(m.data.begin(), m.data.end(), payload.data);
+    payload.length = static_cast<std::uint32_t>(m.data.size());
+    msg::LaserScan scan;
+    if (msg::LaserScanPubSubType().deserialize(&payload, &scan) && scan.count() > 0 &&
+        scan.count() <= scan.ranges_m().size()) {
+      ++decoded;
+    }
+    return true;
+  });
+  const mcap::Summary summary = mcap::Reader(file).summarize();
+  const auto size = std::filesystem::file_size(file);
+  std::printf(
+      "[record-enospc] disk full after %.1f s: %llu messages in %llu complete chunks (%llu scans) "
+      "kept in %llu bytes of 8 MiB; damage: %s\n",
+      took, static_cast<unsigned long long>(messages),
+      static_cast<unsigned long long>(summary.chunks), static_cast<unsigned long long>(scans),
+      static_cast<unsigned long long>(size),
+      summary.damage.empty() ? "none" : summary.damage.front().what.c_str());
+  EXPECT_FALSE(summary.finished);  // no room for the summary: it reads like a killed recording
+  ASSERT_EQ(summary.damage.size(), 1u) << summary.damage.front().what;
+  EXPECT_EQ(summary.damage.front().offset, size) << summary.damage.front().what;
+  EXPECT_GE(summary.chunks, 4u);  // 1 MiB chunks in 8 MiB
+  EXPECT_EQ(summary.messages, messages);
+  EXPECT_GT(scans, 20u);
+  EXPECT_EQ(decoded, scans);
+  // What the recorder says it kept is what is there.
+  EXPECT_EQ(json_int(stats, "messages_on_disk"), static_cast<long long>(messages)) << stats;
+  EXPECT_EQ(json_int(stats, "bytes_on_disk"), static_cast<long long>(size)) << stats;
+  EXPECT_NE(rec_log.find("(kept " + std::to_string(messages) + " messages"), std::string::npos)
+      << rec_log;
 }
 
 TEST(Record, OnlyTheChosenTopics) {

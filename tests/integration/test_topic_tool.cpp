@@ -15,6 +15,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <regex>
 #include <thread>
+#include <vector>
 
 #include "tests/support/programs.hpp"
 
@@ -28,17 +29,27 @@ namespace xt = eprosima::fastrtps::types;
 
 struct Run {
   int code;
-  std::string out;
+  std::string out;       // stdout and stderr, without the warning below
+  bool warned = false;  // the start-up line "DDS security off: anyone on domain N ..."
 };
 
-// Runs bcnav-topic to completion (killed after `limit`), output captured.
+// Runs bcnav-topic to completion (killed after `limit`), output captured. Without --secure
+// every DDS program warns once on stderr that the domain is open; the tool's own output is
+// what follows, so the line is taken out here (and its presence kept).
 Run topic(const std::vector<std::string>& args, std::chrono::milliseconds limit = 30s) {
   static int n = 0;
   const std::string log = bcnav::test::temp_path("topic_" + std::to_string(++n) + ".log");
   Child p = start_program("bcnav-topic", args, log);
   auto code = p.wait(limit);
   if (!code) p.signal(SIGKILL);
-  return {code.value_or(-999), bcnav::test::read_file(log)};
+  Run r{code.value_or(-999), bcnav::test::read_file(log)};
+  const std::string warning = "bcnav-topic: DDS security off: anyone on domain ";
+  if (const auto at = r.out.find(warning); at != std::string::npos) {
+    const auto end = r.out.find('\n', at);
+    r.out.erase(at, end == std::string::npos ? std::string::npos : end - at + 1);
+    r.warned = true;
+  }
+  return r;
 }
 
 double number_after(const std::string& text, const std::string& label) {
@@ -52,6 +63,24 @@ double number_after(const std::string& text, const std::string& label) {
     from = m[0].second;
   }
   return value;
+}
+
+// Every "min X ms" period of the report lines, signed: a period that is zero or negative means
+// arrivals were timed on a clock that is not monotonic, or recorded out of order.
+std::vector<double> minimum_periods_ms(const std::string& text) {
+  std::vector<double> out;
+  const std::regex re("period mean [-0-9.]+ ms min (-?[0-9.]+) ms");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
+       ++it) {
+    out.push_back(std::stod((*it)[1].str()));
+  }
+  return out;
+}
+
+void expect_positive_periods(const std::string& out) {
+  const std::vector<double> mins = minimum_periods_ms(out);
+  EXPECT_FALSE(mins.empty()) << out;
+  for (const double m : mins) EXPECT_GT(m, 0.0) << out;
 }
 
 class TopicTool : public ::testing::Test {
@@ -120,6 +149,7 @@ TEST_F(TopicTool, ListShowsTheSimTopicsWithTypesAndPublishers) {
 TEST_F(TopicTool, EchoOnceFieldAndCsv) {
   auto r = topic({"echo", "bcnav/scan", "--once", "--domain", d(), "--timeout", "5"});
   ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(r.warned) << "no --secure: the open domain is said at start-up";
   EXPECT_NE(r.out.find("count: 36\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(1440 items)]"), std::string::npos) << r.out;
 
@@ -150,9 +180,11 @@ TEST_F(TopicTool, HzOfThe30HzCameraAndScan) {
   const double camera = number_after(r.out, "rate");
   EXPECT_NEAR(camera, 30.0, 1.5) << r.out;
   EXPECT_NE(r.out.find("lost 0"), std::string::npos) << r.out;
+  expect_positive_periods(r.out);
   r = topic({"hz", "bcnav/scan", "--window", "60", "--duration", "4", "--domain", d()});
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NEAR(number_after(r.out, "rate"), 30.0, 1.5) << r.out;
+  expect_positive_periods(r.out);
 }
 
 TEST_F(TopicTool, BwOfTheCameraIsAFramePerSample) {

@@ -20,6 +20,7 @@
 
 #include "bcnav_version.hpp"
 #include "hal/common/stop_signal.hpp"
+#include "idl/wire/participant.hpp"
 #include "sim_backend/world/world_loader.hpp"
 #include "tools/analysis/manifest.hpp"
 #include "tools/analysis/results.hpp"
@@ -208,7 +209,22 @@ int main(int argc, char** argv) {
   app.add_option("--generated-seed", generated_seed, "seed of the generated worlds")
       ->capture_default_str();
   app.add_flag("--dry-run", dry_run, "print the runs and their command lines, start nothing");
+  app.add_option("--secure", c.secure_dir,
+                 "DDS-Security folder (tools/make-secure-dir.sh): every child gets --secure DIR "
+                 "and its role's identity; the monitor reads as the inspector");
   CLI11_PARSE(app, argc, argv);
+  if (!c.secure_dir.empty()) {
+    // The children run in the experiment folder; a bad folder is refused before any run.
+    c.secure_dir = fs::absolute(c.secure_dir).lexically_normal().string();
+    try {
+      for (const std::string_view id : bcnav::wire::kSecureIdentities) {
+        (void)bcnav::wire::secure_files(c.secure_dir, std::string(id));
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bcnav-experiment: %s\n", e.what());
+      return 2;
+    }
+  }
   // The way of learning brings its labels and its extra training worlds unless the command
   // line says otherwise.
   const ex::LearnerPreset preset = ex::learner_preset(c.learner);
@@ -387,6 +403,12 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   bcnav::hal::install_stop_signals();
+  if (c.secure_dir.empty()) {
+    std::fprintf(stderr,
+                 "bcnav-experiment: DDS security off: anyone on domain %s can read the sensors "
+                 "and drive the robot (use --secure DIR)\n",
+                 domain_list.c_str());
+  }
   int exit_code = 0;
   {
     ex::Progress progress(total_sim, static_cast<int>(runs.size()),
@@ -395,6 +417,7 @@ int main(int argc, char** argv) {
     eo.bin_dir = bin_dir;
     eo.out_dir = out_dir;
     eo.hang_after = std::chrono::seconds(hang_s);
+    eo.secure_dir = c.secure_dir;
     exit_code = ex::run_plan(runs, m, manifest_path, eo, domains, progress);
     progress.clear();
     const double wall = progress.wall_s();

@@ -18,7 +18,11 @@ struct Monitor::Impl {
   std::unique_ptr<wire::Reader<msg::DriveCommandPubSubType>> drive;
   std::unique_ptr<wire::Reader<msg::ControllerStatusPubSubType>> status;
 
-  explicit Impl(int domain) : participant({.domain = domain, .name = "bcnav-experiment"}) {
+  Impl(int domain, const std::string& secure_dir)
+      : participant({.domain = domain,
+                     .name = "bcnav-experiment",
+                     .secure_dir = secure_dir,
+                     .identity = "inspector"}) {
     clock = std::make_unique<wire::Reader<msg::SimTickPubSubType>>(
         participant, wire::TopicId::kClock, [this](const msg::SimTick& t, const auto&) {
           std::lock_guard lock(mutex);
@@ -45,7 +49,8 @@ struct Monitor::Impl {
   }
 };
 
-Monitor::Monitor(int domain) : impl_(std::make_unique<Impl>(domain)) {}
+Monitor::Monitor(int domain, const std::string& secure_dir)
+    : impl_(std::make_unique<Impl>(domain, secure_dir)) {}
 Monitor::~Monitor() = default;
 
 void Monitor::reset() {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 namespace bcnav::tools::experiment {
 
@@ -27,7 +28,8 @@ struct MonitorSnapshot {
 
 class Monitor {
  public:
-  explicit Monitor(int domain);
+  // With `secure_dir` (DDS-Security), it authenticates as the read-only "inspector" identity.
+  explicit Monitor(int domain, const std::string& secure_dir = "");
   ~Monitor();
   Monitor(const Monitor&) = delete;
   Monitor& operator=(const Monitor&) = delete;

@@ -167,6 +167,12 @@ PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const 
         overridden("--net-input") ? value_of("--net-input") : std::to_string(p.camera_px);
     r.sim_args.insert(r.sim_args.end(), {"--camera-width", px, "--camera-height", px});
   }
+  if (!k.c.secure_dir.empty()) {
+    // DDS-Security: each child authenticates as its role's identity of the one folder.
+    for (auto* args : {&r.controller_args, &r.sim_args, &r.record_args}) {
+      if (!args->empty()) args->insert(args->end(), {"--secure", k.c.secure_dir});
+    }
+  }
   return r;
 }
 

@@ -62,6 +62,7 @@ struct Config {
   int domain = 0;
   std::string learner = "replay";         // how the CNN learns: learner_preset()
   std::vector<std::string> learner_args;  // more controller arguments for the training runs
+  std::string secure_dir{};  // --secure (absolute): every child gets --secure DIR; empty: off
 };
 
 // A way of learning, as the controller's arguments and what it trains on. `paper`: the paper's

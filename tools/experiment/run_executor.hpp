@@ -25,6 +25,7 @@ struct ExecutorOptions {
   std::chrono::seconds recorder_stop_within{10};
   std::chrono::seconds stop_grace{5};
   int domain = -1;  // >= 0: the run's processes go on this domain (one per side-by-side job)
+  std::string secure_dir{};  // DDS-Security folder of the runs: the monitor reads as "inspector"
   // Set when another job's run failed: this run stops its children like on Ctrl-C.
   const std::atomic<bool>* abort = nullptr;
 

@@ -33,7 +33,7 @@ class Plan {
     ExecutorOptions o = options_;
     o.domain = domain;
     o.abort = &abort_;
-    Monitor monitor(domain);
+    Monitor monitor(domain, o.secure_dir);
     for (;;) {
       int i = -1;
       {

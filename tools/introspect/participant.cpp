@@ -11,6 +11,8 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "idl/wire/participant.hpp"
+
 namespace bcnav::tools::introspect {
 
 namespace {
@@ -22,10 +24,13 @@ bool trace() {
 }
 }  // namespace
 
-IntrospectionParticipant::IntrospectionParticipant(int domain, const std::string& name)
+IntrospectionParticipant::IntrospectionParticipant(int domain, const std::string& name,
+                                                   const std::string& secure_dir,
+                                                   const std::string& identity)
     : domain_(domain) {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   qos.name(name);
+  if (!secure_dir.empty()) wire::apply_security(qos, secure_dir, identity);
   qos.wire_protocol().builtin.typelookup_config.use_client = true;
   qos.wire_protocol().builtin.typelookup_config.use_server = true;
   // Every discovery callback, type callbacks included, but no data callbacks: those belong to
@@ -39,6 +44,7 @@ IntrospectionParticipant::IntrospectionParticipant(int domain, const std::string
   graph_.add_local_prefix(participant_->guid().guidPrefix);
   dds::DomainParticipantQos rqos = dds::PARTICIPANT_QOS_DEFAULT;
   rqos.name(name + "-readers");
+  if (!secure_dir.empty()) wire::apply_security(rqos, secure_dir, identity);
   readers_ = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(domain), rqos);
   if (readers_ == nullptr) {

@@ -1,7 +1,8 @@
 // IntrospectionParticipant: a DomainParticipant for tools that observe a domain (bcnav-topic,
-// bcnav-record). TypeLookup client and server on; its listener feeds a DomainGraph (discovery)
-// and a TypeResolver (type information / type objects). Does not register bcnav's generated
-// TypeObjects, so TypeLookup is really exercised; TypeResolver falls back to them if needed.
+// bcnav-record), with DDS-Security when given a secure folder. TypeLookup client and server on; its
+// listener feeds a DomainGraph (discovery) and a TypeResolver (type information / type objects).
+// Does not register bcnav's generated TypeObjects, so TypeLookup is really exercised; TypeResolver
+// falls back to them if needed.
 //
 // Raw readers go on readers(), a second participant: a successful register_remote_type
 // registers a DynamicPubSubType under the type name on get(), and a participant cannot hold
@@ -19,8 +20,13 @@ namespace bcnav::tools::introspect {
 
 class IntrospectionParticipant : private dds::DomainParticipantListener {
  public:
-  // Throws std::runtime_error naming the domain when the participant cannot be created.
-  explicit IntrospectionParticipant(int domain, const std::string& name = "bcnav-introspect");
+  // Throws std::runtime_error naming the domain when the participant cannot be created. With
+  // `secure_dir`, both participants authenticate as `identity` of that folder (DDS-Security,
+  // wire::apply_security: the same properties as every other bcnav participant); a missing or
+  // unreadable file of it is a std::runtime_error naming the file.
+  explicit IntrospectionParticipant(int domain, const std::string& name = "bcnav-introspect",
+                                    const std::string& secure_dir = "",
+                                    const std::string& identity = "inspector");
   ~IntrospectionParticipant() override;
   IntrospectionParticipant(const IntrospectionParticipant&) = delete;
   IntrospectionParticipant& operator=(const IntrospectionParticipant&) = delete;

@@ -3,7 +3,9 @@
 //                [--duration S] [--wait S] [--stats FILE]
 // Stops on SIGINT/SIGTERM or after --duration, closes the file (summary and footer) and prints
 // messages, bytes and losses per topic. Killed outright, it leaves every finished chunk (at
-// most a second's worth is lost): `bcnav-replay info FILE` reads them back.
+// most a second's worth is lost): `bcnav-replay info FILE` reads them back. When the file
+// cannot be written (a full disk) it stops at once, says why naming the file, keeps every
+// complete chunk (the MCAP writer cuts off the one that did not fit) and exits with 1.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -14,7 +16,9 @@
 #include <thread>
 
 #include "bcnav_version.hpp"
+#include "hal/common/line_buffered_output.hpp"
 #include "hal/common/stop_signal.hpp"
+#include "idl/wire/participant.hpp"
 #include "tools/record/recorder.hpp"
 
 namespace {
@@ -78,9 +82,11 @@ void print_report(const std::vector<tools::record::TopicReport>& topics, double 
 }
 
 void write_stats(const std::string& path, const std::vector<tools::record::TopicReport>& topics,
-                 double seconds, const tools::record::QueueStats& q, std::uint64_t on_disk) {
+                 double seconds, const tools::record::QueueStats& q, std::uint64_t on_disk,
+                 std::uint64_t messages_on_disk) {
   std::ofstream out(path);
   out << "{\n  \"seconds\": " << seconds << ",\n  \"bytes_on_disk\": " << on_disk
+      << ",\n  \"messages_on_disk\": " << messages_on_disk
       << ",\n  \"queue_dropped\": " << q.dropped << ",\n  \"topics\": [\n";
   for (std::size_t i = 0; i < topics.size(); ++i) {
     const auto& t = topics[i];
@@ -112,6 +118,7 @@ std::set<std::string> split(const std::vector<std::string>& items) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bcnav::hal::line_buffered_output();
   CLI::App app{"bcnav-record: record DDS topics to an MCAP file (omgidl schemas, CDR messages)"};
   std::string path;
   int domain = 0;
@@ -124,6 +131,7 @@ int main(int argc, char** argv) {
   double type_timeout_s = 3.0;
   std::uint64_t queue_mib = 512;
   std::string stats_path;
+  std::string secure_dir;
   bool quiet = false;
   app.add_option("-o,--output", path, "MCAP file to write (default bcnav-<UTC time>.mcap)");
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
@@ -146,7 +154,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--stats", stats_path, "write the per-topic report as JSON at exit");
   app.add_flag("--quiet", quiet, "no progress lines");
+  app.add_option("--secure", secure_dir,
+                 "DDS-Security folder (tools/make-secure-dir.sh): authenticate as the recorder "
+                 "identity (reads every topic, writes none)");
   CLI11_PARSE(app, argc, argv);
+  wire::warn_if_insecure("bcnav-record", secure_dir, domain);
 
   const auto comp = mcap::parse_compression(compression);
   if (!comp) {
@@ -158,7 +170,8 @@ int main(int argc, char** argv) {
   hal::install_stop_signals();
 
   try {
-    tools::introspect::IntrospectionParticipant participant(domain, "bcnav-record");
+    tools::introspect::IntrospectionParticipant participant(domain, "bcnav-record", secure_dir,
+                                                            "recorder");
     mcap::WriterOptions wo;
     wo.compression = *comp;
     wo.chunk_bytes = chunk_bytes;
@@ -188,7 +201,13 @@ int main(int argc, char** argv) {
     std::optional<Clock::time_point> recording_since;
     std::vector<std::string> notes;
     bool timed_out = false;
+    std::string write_error;  // the file could not be written: stop recording
     while (!hal::stop_requested()) {
+      if (write_error.empty()) write_error = queue.stats().error;
+      if (!write_error.empty()) {
+        std::fprintf(stderr, "bcnav-record: %s; stopping\n", write_error.c_str());
+        break;
+      }
       const auto now = Clock::now();
       const double elapsed = std::chrono::duration<double>(now - start).count();
       if (!recording_since && recorder.subscribed() > 0) recording_since = now;
@@ -197,8 +216,13 @@ int main(int argc, char** argv) {
         break;
       }
       notes.clear();
-      for (const std::string& t : recorder.poll(notes)) {
-        if (!quiet) std::printf("[bcnav-record] recording %s\n", t.c_str());
+      try {
+        for (const std::string& t : recorder.poll(notes)) {
+          if (!quiet) std::printf("[bcnav-record] recording %s\n", t.c_str());
+        }
+      } catch (const mcap::Error& e) {
+        write_error = e.what();  // a schema or channel record that could not be written
+        continue;
       }
       for (const std::string& n : notes) std::fprintf(stderr, "[bcnav-record] %s\n", n.c_str());
       if (wait_s > 0 && recorder.subscribed() == 0 && elapsed >= wait_s) {
@@ -219,8 +243,13 @@ int main(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     recorder.unsubscribe();
     queue.stop();
-    const tools::record::QueueStats qs = queue.stats();
-    writer.close();
+    tools::record::QueueStats qs = queue.stats();
+    if (qs.error.empty()) qs.error = write_error;
+    try {
+      writer.close();
+    } catch (const mcap::Error& e) {
+      if (qs.error.empty()) qs.error = e.what();  // the last chunk or the summary did not fit
+    }
     const auto report = recorder.report();
     if (!quiet || timed_out) {
       if (timed_out) {
@@ -229,7 +258,9 @@ int main(int argc, char** argv) {
       }
     }
     print_report(report, seconds, qs, path, writer.bytes_on_disk());
-    if (!stats_path.empty()) write_stats(stats_path, report, seconds, qs, writer.bytes_on_disk());
+    if (!stats_path.empty())
+      write_stats(stats_path, report, seconds, qs, writer.bytes_on_disk(),
+                  writer.messages_on_disk());
     if (!qs.error.empty()) {
       std::fprintf(stderr, "bcnav-record: writing %s failed: %s\n", path.c_str(), qs.error.c_str());
       return 1;

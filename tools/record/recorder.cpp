@@ -133,19 +133,21 @@ void Recorder::open_channel(Stream& s, const introspect::TopicInfo& t,
   }
   std::uint16_t schema = 0;
   if (!idl.empty()) {
-    schema = writer_.add_schema(s.type_name, "omgidl", idl);
+    // Through the queue: its thread may be writing other topics' samples right now.
+    schema = queue_.with_writer(
+        [&](mcap::Writer& w) { return w.add_schema(s.type_name, "omgidl", idl); });
   } else {
     notes.push_back(t.name + ": type " + s.type_name +
                     " could not be resolved; recorded without a schema");
   }
   const introspect::EndpointQos& q = t.writers.front().qos;
-  const std::uint16_t channel =
-      writer_.add_channel(schema, t.name, "cdr",
-                          {{"dds_type", s.type_name},
-                           {"qos", introspect::describe(q)},
-                           {"reliability", introspect::to_string(q.reliability)},
-                           {"durability", introspect::to_string(q.durability)},
-                           {"schema_source", s.schema_source}});
+  std::map<std::string, std::string> metadata{{"dds_type", s.type_name},
+                                              {"qos", introspect::describe(q)},
+                                              {"reliability", introspect::to_string(q.reliability)},
+                                              {"durability", introspect::to_string(q.durability)},
+                                              {"schema_source", s.schema_source}};
+  const std::uint16_t channel = queue_.with_writer(
+      [&](mcap::Writer& w) { return w.add_channel(schema, t.name, "cdr", std::move(metadata)); });
 
   std::lock_guard lock(s.mutex);
   for (const Pending& p : s.pending) {

@@ -37,6 +37,15 @@ class WriteQueue {
             std::uint64_t publish_time_ns, std::span<const std::uint8_t> data);
   // Writes everything queued so far and flushes the open chunk to the file.
   void drain();
+  // Runs f(writer) on the calling thread while the queue's thread is not using the writer, and
+  // returns what f returns: mcap::Writer is single-threaded, so a schema or channel added while
+  // the recording runs must not meet a write() of the queue's thread. Blocks push() meanwhile.
+  template <class F>
+  auto with_writer(F&& f) {
+    std::unique_lock lock(mutex_);
+    drained_.wait(lock, [&] { return !busy_; });
+    return f(writer_);
+  }
   // Drains, stops the thread; the writer may then be closed by its owner.
   void stop();
   QueueStats stats() const;

@@ -26,6 +26,7 @@ struct TimedOptions {
   std::vector<wire::TopicId> topics;
   int min_readers = 0;          // wait until every topic has this many matched readers
   double reader_wait_s = 10.0;  // ... for at most this long, then start anyway (and say so)
+  std::string secure_dir{};     // --secure: DDS-Security as the "sim" identity
 };
 // dds FILE: the recorded topics again, with their recorded timing (log time or stamps). Exit 0,
 // or 1 on an error.
@@ -37,6 +38,7 @@ struct LockstepOptions {
   double peer_wait_s = 10.0;       // for the controller's endpoints before tick 0
   double resend_after_s = 1.0;     // an unanswered tick is published again
   double answer_timeout_s = 30.0;  // then the replay gives up
+  std::string secure_dir{};        // --secure: DDS-Security as the "sim" identity
 };
 // dds FILE --lockstep: the simulation's side of lockstep for an unchanged controller. Exit 0
 // (no divergence), 3 (divergence), 1 (error: bad recording, the controller never answered).

@@ -39,13 +39,18 @@ class LockstepSim final : public core::TickSink {
   LockstepSim(const LockstepOptions& o, const std::atomic<bool>& stop)
       : o_(o),
         stop_(stop),
-        wire_({.domain = o.domain, .name = "bcnav-replay"}, [this](const msg::DriveCommand& c) {
-          {
-            std::lock_guard lock(mutex_);
-            answers_.push_back({c.answers_tick(), {c.linear_mps(), c.angular_rps(), c.flags()}});
-          }
-          cv_.notify_one();
-        }) {}
+        wire_({.domain = o.domain,
+               .name = "bcnav-replay",
+               .secure_dir = o.secure_dir,
+               .identity = "sim"},
+              [this](const msg::DriveCommand& c) {
+                {
+                  std::lock_guard lock(mutex_);
+                  answers_.push_back(
+                      {c.answers_tick(), {c.linear_mps(), c.angular_rps(), c.flags()}});
+                }
+                cv_.notify_one();
+              }) {}
 
   bool on_tick(const core::AssembledTick& t) override {
     if (stop_.load()) return false;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "hal/common/stop_signal.hpp"
+#include "idl/wire/participant.hpp"
 #include "tools/replay/commands.hpp"
 #include "tools/replay/republisher.hpp"
 
@@ -66,10 +67,15 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  dds->add_option("--secure", timed.secure_dir,
+                  "DDS-Security folder (tools/make-secure-dir.sh): authenticate as the sim "
+                  "identity (it plays the simulation's side)");
+
   CLI11_PARSE(app, argc, argv);
   bcnav::hal::install_stop_signals();
 
   if (info->parsed()) return run_info(info_path);
+  bcnav::wire::warn_if_insecure("bcnav-replay", timed.secure_dir, timed.domain);
 
   std::stringstream list(topics);
   std::string name;
@@ -85,6 +91,7 @@ int main(int argc, char** argv) {
   if (use_lockstep) {
     lockstep.path = timed.path;
     lockstep.domain = timed.domain;
+    lockstep.secure_dir = timed.secure_dir;
     return run_lockstep(lockstep, bcnav::hal::stop_flag());
   }
   return run_timed(timed, bcnav::hal::stop_flag());

@@ -37,7 +37,10 @@ bool sleep_until(std::int64_t t, const std::atomic<bool>& stop) {
 
 int run_timed(const TimedOptions& o, const std::atomic<bool>& stop) {
   try {
-    wire::Participant participant({.domain = o.domain, .name = "bcnav-replay"});
+    wire::Participant participant({.domain = o.domain,
+                                   .name = "bcnav-replay",
+                                   .secure_dir = o.secure_dir,
+                                   .identity = "sim"});
     std::map<std::string, std::unique_ptr<TopicRepublisher>> writers;
     for (wire::TopicId id : o.topics) {
       writers.emplace(std::string(wire::spec(id).name), make_republisher(participant, id));

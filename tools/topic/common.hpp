@@ -15,8 +15,9 @@ namespace bcnav::tools::topic {
 
 struct CommonOptions {
   int domain = 0;
-  double timeout_s = 3.0;   // discovery and type resolution wait
-  double duration_s = 0.0;  // echo/hz/bw: stop after this long; 0 = until a signal
+  double timeout_s = 3.0;    // discovery and type resolution wait
+  double duration_s = 0.0;   // echo/hz/bw: stop after this long; 0 = until a signal
+  std::string secure_dir{};  // --secure: DDS-Security as the read-only "inspector" identity
 };
 
 // An error the user caused or can fix: printed as "bcnav-topic: <what>", exit code 1.

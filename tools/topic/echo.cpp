@@ -18,7 +18,7 @@ namespace bcnav::tools::topic {
 
 int run_echo(const CommonOptions& o, const std::string& topic_name, bool once, bool full,
              const std::string& field, bool csv, long count) {
-  introspect::IntrospectionParticipant p(o.domain, "bcnav-topic");
+  introspect::IntrospectionParticipant p(o.domain, "bcnav-topic", o.secure_dir, "inspector");
   const introspect::TopicInfo topic = wait_for_topic(p, topic_name, o);
   const std::string type_name = *topic.type_names.begin();
   const auto resolved = p.types().resolve(type_name, to_ms(o.timeout_s));

@@ -18,7 +18,7 @@ void print_endpoint(const introspect::EndpointInfo& e) {
 }  // namespace
 
 int run_info(const CommonOptions& o, const std::string& topic_name) {
-  introspect::IntrospectionParticipant p(o.domain, "bcnav-topic");
+  introspect::IntrospectionParticipant p(o.domain, "bcnav-topic", o.secure_dir, "inspector");
   // A topic with readers only is still worth describing.
   const auto deadline = std::chrono::steady_clock::now() + to_ms(o.timeout_s);
   std::optional<introspect::TopicInfo> topic;

@@ -8,7 +8,7 @@
 namespace bcnav::tools::topic {
 
 int run_list(const CommonOptions& o) {
-  introspect::IntrospectionParticipant p(o.domain, "bcnav-topic");
+  introspect::IntrospectionParticipant p(o.domain, "bcnav-topic", o.secure_dir, "inspector");
   if (!p.graph().wait_for_topics(to_ms(o.timeout_s))) {
     throw UserError("no topics found on domain " + std::to_string(o.domain) + " within " +
                     std::to_string(o.timeout_s).substr(0, 4) + " s");

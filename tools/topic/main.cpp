@@ -4,7 +4,27 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "idl/wire/endpoints.hpp"
 #include "tools/topic/common.hpp"
+
+namespace {
+
+// `bcnav-topic roles`: what each DDS-Security identity may publish and subscribe to, one
+// "identity publish|subscribe topic" line each (tools/make-secure-dir.sh writes the
+// permissions documents from it).
+int print_roles() {
+  for (const bcnav::wire::SecurityRole& role : bcnav::wire::security_roles()) {
+    for (bcnav::wire::TopicId id : role.publishes) {
+      std::cout << role.identity << " publish " << bcnav::wire::spec(id).name << '\n';
+    }
+    for (bcnav::wire::TopicId id : role.subscribes) {
+      std::cout << role.identity << " subscribe " << bcnav::wire::spec(id).name << '\n';
+    }
+  }
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace bcnav::tools::topic;
@@ -15,6 +35,9 @@ int main(int argc, char** argv) {
     sub->add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
     sub->add_option("--timeout", o.timeout_s, "seconds to wait for discovery and types")
         ->check(CLI::Range(0.0, 3600.0));
+    sub->add_option("--secure", o.secure_dir,
+                    "DDS-Security folder (tools/make-secure-dir.sh): authenticate as the "
+                    "read-only inspector identity");
     if (with_duration) {
       sub->add_option("--duration", o.duration_s, "stop after this many seconds (0: on a signal)")
           ->check(CLI::Range(0.0, 1e9));
@@ -47,8 +70,12 @@ int main(int argc, char** argv) {
   auto* info = app.add_subcommand("info", "type, IDL, endpoints with QoS, QoS mismatches");
   common(info, false);
   info->add_option("topic", topic, "topic name")->required();
+  auto* roles = app.add_subcommand(
+      "roles", "what each DDS-Security identity may publish and subscribe to (permissions)");
 
   CLI11_PARSE(app, argc, argv);
+  if (*roles) return print_roles();
+  bcnav::wire::warn_if_insecure("bcnav-topic", o.secure_dir, o.domain);
   bcnav::hal::install_stop_signals();
   try {
     if (*list) return run_list(o);

@@ -1,10 +1,14 @@
-// bcnav-topic hz / bw: arrival rate and bandwidth on the reader's reception timestamps, with a
-// reader QoS matching the writers' (reliable, keep-last depth >= theirs), so frames are not
-// dropped on the tool's side and large samples (camera) are counted as they arrive.
+// bcnav-topic hz / bw: arrival rate and bandwidth, with a reader QoS matching the writers'
+// (reliable, keep-last depth >= theirs), so frames are not dropped on the tool's side and large
+// samples (camera) are counted as they arrive. Arrivals are timed with the tool's own monotonic
+// clock, read under the lock that orders them: the middleware's reception timestamps are wall
+// clock and come from several receive threads, so they are neither monotonic nor in order (a
+// negative minimum period was printed under load).
 #include <cstdio>
 #include <iostream>
 #include <mutex>
 
+#include "hal/common/monotonic.hpp"
 #include "tools/introspect/raw_reader.hpp"
 #include "tools/topic/common.hpp"
 #include "tools/topic/window_stats.hpp"
@@ -13,14 +17,14 @@ namespace bcnav::tools::topic {
 
 int run_hz(const CommonOptions& o, const std::string& topic_name, std::size_t window,
            bool bandwidth) {
-  introspect::IntrospectionParticipant p(o.domain, "bcnav-topic");
+  introspect::IntrospectionParticipant p(o.domain, "bcnav-topic", o.secure_dir, "inspector");
   const introspect::TopicInfo topic = wait_for_topic(p, topic_name, o);
   std::mutex mutex;
   WindowStats stats(window);
   std::uint64_t total = 0;
   introspect::RawReader reader(p.readers(), topic, [&](const introspect::RawSample& s) {
     std::lock_guard lock(mutex);
-    stats.add(static_cast<double>(s.reception_timestamp.to_ns()) * 1e-9, s.cdr.size());
+    stats.add(static_cast<double>(hal::monotonic_ns()) * 1e-9, s.cdr.size());
     ++total;
   });
   const auto start = std::chrono::steady_clock::now();

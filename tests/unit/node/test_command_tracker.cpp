@@ -95,5 +95,58 @@ TEST(CommandTracker, NonFiniteVelocitiesAreInvalid) {
   EXPECT_EQ(t.stats().accepted, 0u);
 }
 
+// A second controller on the domain: the first one's session owns the drive.
+constexpr std::int64_t kMs = 1'000'000;
+
+TEST(CommandTracker, ASecondControllerIsRefusedWhileTheFirstDrives) {
+  CommandTracker t(500 * kMs);
+  ASSERT_EQ(t.on_realtime(cmd(0, 0, 7), {.now_ns = 0, .writers = 2}), CommandVerdict::kAccepted);
+  EXPECT_EQ(t.on_realtime(cmd(0, 0, 9), {.now_ns = 10 * kMs, .writers = 2}),
+            CommandVerdict::kForeign);
+  EXPECT_EQ(t.take_foreign_event(), 9u) << "said once";
+  EXPECT_EQ(t.on_realtime(cmd(1, 0, 9), {.now_ns = 20 * kMs, .writers = 2}),
+            CommandVerdict::kForeign);
+  EXPECT_EQ(t.take_foreign_event(), 0u);
+  // The owner goes on, its sequence undisturbed by the other's samples.
+  EXPECT_EQ(t.on_realtime(cmd(1, 0, 7), {.now_ns = 50 * kMs, .writers = 2}),
+            CommandVerdict::kAccepted);
+  EXPECT_EQ(t.stats().foreign, 2u);
+  EXPECT_EQ(t.stats().peer_resets, 0u);
+  EXPECT_EQ(t.stats().lost, 0u);
+  EXPECT_EQ(t.owner(), 7u);
+  EXPECT_FALSE(t.take_reset_event());
+}
+
+TEST(CommandTracker, ANewcomerTakesOverWhenTheOwnerIsQuietOrGone) {
+  CommandTracker t(500 * kMs);
+  ASSERT_EQ(t.on_realtime(cmd(0, 0, 7), {.now_ns = 0, .writers = 2}), CommandVerdict::kAccepted);
+  // Quiet for longer than the takeover time, its writer still matched (a killed process whose
+  // endpoints have not timed out yet).
+  EXPECT_EQ(t.on_realtime(cmd(0, 0, 9), {.now_ns = 600 * kMs, .writers = 2}),
+            CommandVerdict::kAccepted);
+  EXPECT_EQ(t.owner(), 9u);
+  EXPECT_TRUE(t.take_reset_event());
+  // The old one is the foreigner now.
+  EXPECT_EQ(t.on_realtime(cmd(1, 0, 7), {.now_ns = 610 * kMs, .writers = 2}),
+            CommandVerdict::kForeign);
+  // Its writer unmatched: the only writer left takes over at once.
+  EXPECT_EQ(t.on_realtime(cmd(5, 0, 11), {.now_ns = 620 * kMs, .writers = 1}),
+            CommandVerdict::kAccepted);
+  EXPECT_EQ(t.owner(), 11u);
+  EXPECT_EQ(t.stats().peer_resets, 2u);
+}
+
+TEST(CommandTracker, InLockstepTheForeignAnswerDoesNotAnswerTheTick) {
+  CommandTracker t(500 * kMs);
+  ASSERT_EQ(t.on_lockstep(cmd(0, 0, 7), 0, false, {.now_ns = 0, .writers = 2}),
+            CommandVerdict::kAccepted);
+  EXPECT_EQ(t.on_lockstep(cmd(0, 1, 9), 1, false, {.now_ns = 5 * kMs, .writers = 2}),
+            CommandVerdict::kForeign);
+  EXPECT_EQ(t.on_lockstep(cmd(1, 1, 7), 1, false, {.now_ns = 6 * kMs, .writers = 2}),
+            CommandVerdict::kAccepted);
+  EXPECT_EQ(t.stats().accepted, 2u);
+  EXPECT_EQ(t.stats().duplicates, 0u);
+}
+
 }  // namespace
 }  // namespace bcnav::sim

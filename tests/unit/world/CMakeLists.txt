@@ -3,6 +3,8 @@ bcnav_gtest(test_world_loader LABEL unit
   SOURCES test_world_loader.cpp test_textures.cpp test_texture_sampling.cpp test_builtin_worlds.cpp
           test_top_down_map.cpp
   LIBS bcnav_sim_world)
+# The range of every number of a world, and the sensors' guards (issue 15's segfault).
+bcnav_gtest(test_world_bounds LABEL unit SOURCES test_world_bounds.cpp LIBS bcnav_sim_sensors)
 # The strict YAML field reader under the loader, on its own.
 bcnav_gtest(test_yaml_fields LABEL unit SOURCES test_yaml_fields.cpp LIBS bcnav_sim_world)
 # The world generator: 50 generated worlds, made once for all its tests (one process), checked
