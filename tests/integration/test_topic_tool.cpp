@@ -29,7 +29,7 @@ namespace xt = eprosima::fastrtps::types;
 
 struct Run {
   int code;
-  std::string out;       // stdout and stderr, without the warning below
+  std::string out;      // stdout and stderr, without the warning below
   bool warned = false;  // the start-up line "DDS security off: anyone on domain N ..."
 };
 
