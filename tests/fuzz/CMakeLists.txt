@@ -37,7 +37,9 @@ target_link_libraries(mcap_fuzz_seeds PRIVATE bcnav_mcap_fuzz_seeds)
 bcnav_project_target(mcap_fuzz_seeds)
 
 find_program(BCNAV_CLANGXX NAMES clang++ clang++-14)
-if(BCNAV_CLANGXX)
+# The libFuzzer binaries carry their own ASan+UBSan and run under the fuzz label, which the
+# sanitizer builds do not run: they are built in the plain build only.
+if(BCNAV_CLANGXX AND NOT BCNAV_SANITIZE)
   find_library(BCNAV_FUZZ_ZSTD zstd REQUIRED)
   find_library(BCNAV_FUZZ_LZ4 lz4 REQUIRED)
   find_library(BCNAV_FUZZ_Z z REQUIRED)
@@ -91,7 +93,7 @@ bcnav_project_target(bcnav_fuzz_corpus_seeds)
 #       build/tests/fuzz/dds_samples_corpus tests/fuzz/corpus/dds_samples
 # A crash becomes a regression test: its input goes into the committed corpus (replayed by
 # every brief run) and, for worlds, into tests/unit/world/test_world_bounds.cpp.
-if(BCNAV_CLANGXX)
+if(BCNAV_CLANGXX AND NOT BCNAV_SANITIZE)
   set(fuzz_flags -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
                  -fno-sanitize-recover=undefined)
   set(src ${CMAKE_SOURCE_DIR})
@@ -203,7 +205,7 @@ if(BCNAV_CLANGXX)
   # A world input costs far more than the others (procedural textures under ASan): about 3 per
   # second on a busy 2-core machine, so fewer runs and more time.
   set_tests_properties(world_libfuzzer_brief PROPERTIES TIMEOUT 600)
-else()
+elseif(NOT BCNAV_SANITIZE)
   # Visible in the test results rather than silently absent.
   foreach(name world weights dds_samples)
     add_test(NAME ${name}_libfuzzer_brief
