@@ -44,6 +44,7 @@ std::size_t torn_words(const Frame& f) {
 }
 
 struct ConsumerResult {
+  std::atomic<std::uint64_t> seen{0};  // frames taken so far, for the producer's pause
   std::uint64_t taken = 0;
   std::uint64_t torn = 0;
   std::uint64_t backwards = 0;
@@ -51,12 +52,22 @@ struct ConsumerResult {
 };
 
 // The producer fills back() in place and publishes, as the DDS listeners and the simulation
-// thread do; returns how many publishes replaced a frame the consumer had not taken.
-std::uint64_t produce(Latest<Frame>& latest, std::atomic<bool>& done) {
+// thread do; returns how many publishes replaced a frame the consumer had not taken. Halfway it
+// waits (up to 10 s) until the consumer has taken a frame, so that a consumer thread the
+// scheduler starts late still reads frames while publishes go on, not only the last one.
+std::uint64_t produce(Latest<Frame>& latest, std::atomic<bool>& done,
+                      const std::atomic<std::uint64_t>& consumer_seen) {
   std::uint64_t skipped = 0;
   for (std::uint64_t seq = 1; seq <= kFrames; ++seq) {
     fill(latest.back(), seq);
     skipped += latest.publish();
+    if (seq == kFrames / 2) {
+      const auto give_up = std::chrono::steady_clock::now() + 10s;
+      while (consumer_seen.load(std::memory_order_acquire) == 0 &&
+             std::chrono::steady_clock::now() < give_up) {
+        std::this_thread::yield();
+      }
+    }
   }
   done.store(true, std::memory_order_release);
   return skipped;
@@ -81,6 +92,7 @@ TEST(LatestStress, TakeCopiesOnlyWholeFramesInOrder) {
       const bool finished = done.load(std::memory_order_acquire);
       if (latest->take(f)) {
         ++r.taken;
+        r.seen.store(r.taken, std::memory_order_release);
         r.torn += torn_words(f) != 0;
         r.backwards += f.seq <= r.last_seq;
         r.last_seq = f.seq;
@@ -89,7 +101,7 @@ TEST(LatestStress, TakeCopiesOnlyWholeFramesInOrder) {
       }
     }
   });
-  const std::uint64_t skipped = produce(*latest, done);
+  const std::uint64_t skipped = produce(*latest, done, r.seen);
   consumer.join();
   check(r, skipped, *latest);
 }
@@ -106,6 +118,7 @@ TEST(LatestStress, FrontStaysWholeWhileTheProducerPublishes) {
       if (latest->acquire()) {
         const Frame& f = latest->front();
         ++r.taken;
+        r.seen.store(r.taken, std::memory_order_release);
         // Read it twice, a moment apart: the producer must not have written into it meanwhile.
         const std::size_t bad = torn_words(f);
         std::this_thread::yield();
@@ -117,7 +130,7 @@ TEST(LatestStress, FrontStaysWholeWhileTheProducerPublishes) {
       }
     }
   });
-  const std::uint64_t skipped = produce(*latest, done);
+  const std::uint64_t skipped = produce(*latest, done, r.seen);
   consumer.join();
   check(r, skipped, *latest);
 }
