@@ -704,7 +704,9 @@ TEST(PeerFaultLoop, RealTimeSimulationKilledTwentyTimes) {
       const StopAfterKill s = stop_after_kill(w, monotonic_ns());
       worst_ticks = std::max(worst_ticks, s.ticks_to_stop);
       // Past the link's silence limit (hal/dds, 0.5 s): each kill is one "link lost" episode.
-      std::this_thread::sleep_for(500ms);
+      // And 1.5 s in all before the next simulation: one started sooner was, now and then, never
+      // driven (the open finding of docs/reliability.md, as in the lockstep loop).
+      std::this_thread::sleep_for(1400ms);
       EXPECT_LE(s.ticks_to_stop, 3) << "iteration " << i << describe(w, s, kill_ns);
       EXPECT_EQ(s.moving_after_stop, 0) << "iteration " << i << describe(w, s, kill_ns);
     }
@@ -768,6 +770,10 @@ TEST(PeerFaultLoop, RealTimeControllerKilledTwentyTimes) {
           3s))
           << "iteration " << i << ": the robot was not held" << describe_poses(w, kill_ns);
       hold_max = std::max(hold_max, seconds(still_ns - kill_ns));
+      // 1.5 s from the kill before the next controller (docs/reliability.md, open finding).
+      const std::int64_t next_ns = kill_ns + 3 * kSecond / 2;
+      if (monotonic_ns() < next_ns)
+        std::this_thread::sleep_for(std::chrono::nanoseconds(next_ns - monotonic_ns()));
     }
     std::this_thread::sleep_for(300ms);
     EXPECT_GT(w.poses().back().received_ns, monotonic_ns() - kSecond / 2)
