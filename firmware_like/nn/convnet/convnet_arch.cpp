@@ -1,5 +1,7 @@
 #include "firmware_like/nn/convnet/convnet_arch.hpp"
 
+#include <algorithm>
+
 namespace bcnav::fw::nn {
 
 std::string check(const ConvNetArch& a) {
@@ -22,7 +24,7 @@ std::string check(const ConvNetArch& a) {
 
 std::string describe(const ConvNetArch& a) {
   std::string s = "conv(" + std::to_string(a.in) + "px, ";
-  for (int l = 0; l < a.layers; ++l) {
+  for (int l = 0; l < std::min(a.layers, kMaxConvLayers); ++l) {
     if (l > 0) s += '-';
     s += std::to_string(a.channels[l]);
   }

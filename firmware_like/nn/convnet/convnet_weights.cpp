@@ -55,6 +55,15 @@ ConvNetArch read_arch(const std::uint8_t* h) {
   return a;
 }
 
+// An architecture read from a file is untrusted: it is checked before anything describes it
+// or indexes by it (a layer count beyond kMaxConvLayers would read past the channel list).
+std::optional<WeightsError> check_arch_in_file(const ConvNetArch& a, const std::string& path) {
+  const std::string why = check(a);
+  if (why.empty()) return std::nullopt;
+  return error(WeightsError::Kind::kCorruptHeader, path,
+               "the header's architecture is invalid: " + why);
+}
+
 std::string first_difference(const ConvNetArch& f, const ConvNetArch& n) {
   auto diff = [](const std::string& name, int a, int b) {
     return name + ": file has " + std::to_string(a) + ", network has " + std::to_string(b);
@@ -161,7 +170,9 @@ std::optional<WeightsError> read_convnet_arch(const std::string& path, ConvNetAr
   std::vector<std::uint8_t> bytes;
   if (auto e = read_file(path, bytes)) return e;
   if (auto e = read_header(bytes, path)) return e;
-  arch = read_arch(bytes.data());
+  const ConvNetArch in_file = read_arch(bytes.data());
+  if (auto e = check_arch_in_file(in_file, path)) return e;
+  arch = in_file;
   return std::nullopt;
 }
 
@@ -172,6 +183,7 @@ std::optional<WeightsError> load_convnet(const std::string& path, const ConvNetA
   if (auto e = read_header(bytes, path)) return e;
   const std::uint8_t* h = bytes.data();
   const ConvNetArch in_file = read_arch(h);
+  if (auto e = check_arch_in_file(in_file, path)) return e;
   if (!(in_file == arch)) {
     return error(WeightsError::Kind::kWrongArchitecture, path,
                  "holds another network (" + first_difference(in_file, arch) +

@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <vector>
 
+#include "firmware_like/nn/convnet/convnet_weights.hpp"
 #include "firmware_like/nn/network.hpp"
+#include "firmware_like/nn/weights_file.hpp"
 #include "tests/unit/nn/convnet/convnet_test_util.hpp"
 
 namespace bcnav::fw::nn {
@@ -112,6 +115,18 @@ TEST(ConvNetWeights, EveryKindOfBadFileIsRefused) {
   v[400] ^= 0x20;
   write(bad, v);
   expect_refused(bad, WeightsError::Kind::kCorruptPayload, "payload checksum");
+
+  // A header whose checksum holds but whose architecture cannot exist (eight conv layers, one
+  // more than the channel list has): refused before anything reads by that count.
+  v = bytes;
+  const std::int32_t layers = kMaxConvLayers + 2;
+  std::memcpy(v.data() + 20, &layers, 4);
+  const std::uint32_t crc = crc32({reinterpret_cast<const std::uint8_t*>(v.data()), 124});
+  std::memcpy(v.data() + 124, &crc, 4);
+  write(bad, v);
+  expect_refused(bad, WeightsError::Kind::kCorruptHeader, "architecture is invalid: conv layers");
+  ConvNetArch read_back;
+  EXPECT_TRUE(read_convnet_arch(bad, read_back).has_value());
 
   // Another shape names the field that differs.
   ConvNetArch other = test::tiny_arch();
