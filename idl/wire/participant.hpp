@@ -65,6 +65,11 @@ struct SecureFiles {
 // file when one is missing or unreadable (paths are made absolute).
 SecureFiles secure_files(const std::string& dir, const std::string& identity);
 
+// The QoS every bcnav participant starts from, the introspection tools' too: Fast DDS's default
+// profile (an XML file's, when FASTRTPS_DEFAULT_PROFILES_FILE names one) named `name`, with
+// UDPv4 as its only transport unless that profile chose its own (participant.cpp says why).
+dds::DomainParticipantQos base_participant_qos(const std::string& name);
+
 // Sets the DDS-Security properties (PKI-DH authentication, Access-Permissions access control,
 // AES-GCM-GMAC encryption) of `identity` in `dir` on `qos`. Every bcnav participant, the
 // introspection tools' too, gets its security here. Throws like secure_files().

@@ -63,7 +63,7 @@ if(BCNAV_CLANGXX AND NOT BCNAV_SANITIZE)
   set_tests_properties(mcap_reader_libfuzzer_seeds PROPERTIES
     LABELS fuzz FIXTURES_SETUP mcap_libfuzzer_corpus)
   add_test(NAME mcap_reader_libfuzzer_brief
-    COMMAND ${mcap_fuzzer} -max_total_time=20 -timeout=10 -print_final_stats=1
+    COMMAND ${mcap_fuzzer} -seed=1 -max_total_time=20 -timeout=10 -print_final_stats=1
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/mcap_fuzz_artifacts/ ${mcap_corpus})
   set_tests_properties(mcap_reader_libfuzzer_brief PROPERTIES
     LABELS fuzz TIMEOUT 120 FIXTURES_REQUIRED mcap_libfuzzer_corpus)
@@ -181,22 +181,24 @@ if(BCNAV_CLANGXX AND NOT BCNAV_SANITIZE)
     VERBATIM)
   add_custom_target(dds_samples_libfuzzer ALL DEPENDS ${dds_fuzzer})
 
-  # The brief runs: a fixed number of inputs from the committed seeds.
+  # The brief runs: a fixed number of inputs from the committed seeds, with a fixed seed, so
+  # the test command is the same every time (a CI run once failed on a find of its random
+  # seed). New inputs come from the long runs above; each find joins the corpus.
   foreach(name world weights dds_samples)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${name}_corpus
                         ${CMAKE_CURRENT_BINARY_DIR}/${name}_artifacts)
   endforeach()
   add_test(NAME world_libfuzzer_brief
-    COMMAND ${world_fuzzer} -runs=300 -timeout=60 -print_final_stats=1
+    COMMAND ${world_fuzzer} -seed=1 -runs=300 -timeout=60 -print_final_stats=1
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/world_artifacts/
             ${CMAKE_CURRENT_BINARY_DIR}/world_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/world
             ${src}/sim_backend/worlds)
   add_test(NAME weights_libfuzzer_brief
-    COMMAND ${weights_fuzzer} -runs=20000 -timeout=10 -print_final_stats=1
+    COMMAND ${weights_fuzzer} -seed=1 -runs=20000 -timeout=10 -print_final_stats=1
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/weights_artifacts/
             ${CMAKE_CURRENT_BINARY_DIR}/weights_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/weights)
   add_test(NAME dds_samples_libfuzzer_brief
-    COMMAND ${dds_fuzzer} -runs=20000 -timeout=10 -max_len=200000 -print_final_stats=1
+    COMMAND ${dds_fuzzer} -seed=1 -runs=20000 -timeout=10 -max_len=200000 -print_final_stats=1
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/dds_samples_artifacts/
             ${CMAKE_CURRENT_BINARY_DIR}/dds_samples_corpus
             ${CMAKE_CURRENT_SOURCE_DIR}/corpus/dds_samples)

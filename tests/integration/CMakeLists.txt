@@ -35,7 +35,7 @@ add_dependencies(test_replay bcnav-sim bcnav-controller bcnav-replay bcnav-recor
 # bcnav-topic as a process against bcnav-sim and against topics the test publishes itself.
 bcnav_gtest(test_topic_tool LABEL integration TIMEOUT 300
   SOURCES test_topic_tool.cpp
-  LIBS fastrtps fastcdr bcnav_test_process)
+  LIBS bcnav_wire bcnav_test_process)
 add_dependencies(test_topic_tool bcnav-sim bcnav-topic bcnav-controller)
 
 # bcnav-record against bcnav-sim: complete lockstep recording checked against the simulation's

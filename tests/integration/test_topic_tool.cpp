@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "idl/wire/participant.hpp"
 #include "tests/support/programs.hpp"
 
 namespace {
@@ -227,8 +228,7 @@ TEST(TopicToolEmpty, NothingOnTheDomainExitsOneInTime) {
 class OwnParticipant {
  public:
   explicit OwnParticipant(int domain) {
-    dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
-    qos.name("topic-tool-test");
+    dds::DomainParticipantQos qos = bcnav::wire::base_participant_qos("topic-tool-test");
     qos.wire_protocol().builtin.typelookup_config.use_server = true;
     p = dds::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<dds::DomainId_t>(domain), qos);

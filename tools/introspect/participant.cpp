@@ -28,8 +28,7 @@ IntrospectionParticipant::IntrospectionParticipant(int domain, const std::string
                                                    const std::string& secure_dir,
                                                    const std::string& identity)
     : domain_(domain) {
-  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
-  qos.name(name);
+  dds::DomainParticipantQos qos = wire::base_participant_qos(name);
   if (!secure_dir.empty()) wire::apply_security(qos, secure_dir, identity);
   qos.wire_protocol().builtin.typelookup_config.use_client = true;
   qos.wire_protocol().builtin.typelookup_config.use_server = true;
@@ -42,8 +41,7 @@ IntrospectionParticipant::IntrospectionParticipant(int domain, const std::string
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(domain));
   }
   graph_.add_local_prefix(participant_->guid().guidPrefix);
-  dds::DomainParticipantQos rqos = dds::PARTICIPANT_QOS_DEFAULT;
-  rqos.name(name + "-readers");
+  dds::DomainParticipantQos rqos = wire::base_participant_qos(name + "-readers");
   if (!secure_dir.empty()) wire::apply_security(rqos, secure_dir, identity);
   readers_ = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(domain), rqos);
