@@ -1,7 +1,5 @@
 #include "idl/wire/participant.hpp"
 
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -56,26 +54,6 @@ std::string readable_file(const std::string& dir, const std::string& name) {
   return path;
 }
 
-// Transports. Fast DDS's default pairs UDPv4 with its shared-memory transport, whose ports are
-// named segments in /dev/shm that outlive a SIGKILLed process. A peer restarted after a crash
-// takes the same participant id, finds its old port a zombie and makes it anew, while the
-// survivors go on writing into the segment they had opened: nothing they send reaches the new
-// process again. Data that needs no answer still flows the other way, so it looks matched
-// and half alive; the lockstep clock (reliable, transient local: delivered only after the
-// controller's acknowledgement reaches the simulation) never arrives, and a restarted
-// simulation waited for ever at tick 0 (docs/reliability.md). UDP sockets belong to the
-// kernel and die with their process, so bcnav participants use UDPv4 only. Camera frames still
-// go through shared memory on one machine: data sharing (topics.hpp) maps one segment per
-// writer, named after the writer's GUID, which a new process never reuses.
-// A default XML profile that chose its own transports is kept as it is.
-void use_kernel_transports(dds::DomainParticipantQos& qos) {
-  auto& t = qos.transport();
-  if (!t.use_builtin_transports || !t.user_transports.empty()) return;
-  t.use_builtin_transports = false;
-  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  t.user_transports.push_back(udp);
-}
-
 }  // namespace
 
 dds::DomainParticipantQos base_participant_qos(const std::string& name) {
@@ -83,7 +61,8 @@ dds::DomainParticipantQos base_participant_qos(const std::string& name) {
   factory->load_profiles();  // an XML file's default profile, if there is one
   dds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
-  use_kernel_transports(qos);
+  // Transports: Fast DDS's defaults (shared memory on one machine, UDPv4). UDPv4 alone was
+  // tried and not kept (docs/reliability.md, the open finding).
   return qos;
 }
 

@@ -2,7 +2,7 @@
 // with a secure folder, DDS-Security; and typed writers and readers whose QoS comes from the
 // topic table (topics.hpp).
 //
-// Writers stamp header.seq themselves so the "seq counts without gaps" contract holds for every
+// Writers stamp header.seq themselves so the "seq counts every sample" contract holds for every
 // publisher. Plain types are written into loaned middleware buffers (data-sharing): publishing
 // a camera frame copies it once, into shared memory, and allocates nothing.
 #pragma once
@@ -66,8 +66,7 @@ struct SecureFiles {
 SecureFiles secure_files(const std::string& dir, const std::string& identity);
 
 // The QoS every bcnav participant starts from, the introspection tools' too: Fast DDS's default
-// profile (an XML file's, when FASTRTPS_DEFAULT_PROFILES_FILE names one) named `name`, with
-// UDPv4 as its only transport unless that profile chose its own (participant.cpp says why).
+// profile (an XML file's, when FASTRTPS_DEFAULT_PROFILES_FILE names one), named `name`.
 dds::DomainParticipantQos base_participant_qos(const std::string& name);
 
 // Sets the DDS-Security properties (PKI-DH authentication, Access-Permissions access control,
@@ -150,9 +149,12 @@ class Writer : public MatchCounter, private dds::DataWriterListener {
   Writer& operator=(const Writer&) = delete;
 
   // Fills a sample with `fill(Sample&)`, stamps header.seq and writes it. Returns false when
-  // the middleware refused the sample (for example a reliable reader that stopped acking).
+  // the middleware refused the sample (no loan, or a reliable reader that stopped acking). A
+  // refused sample is lost like one lost on the wire: it consumes its seq, so the readers
+  // count it among the missing.
   template <class Fill>
   bool publish(Fill&& fill) {
+    const std::uint64_t seq = next_seq_++;
     void* loan = nullptr;
     Sample* sample = fallback_.get();
     if (sample == nullptr) {
@@ -162,10 +164,9 @@ class Writer : public MatchCounter, private dds::DataWriterListener {
       sample = static_cast<Sample*>(loan);
     }
     std::forward<Fill>(fill)(*sample);
-    sample->header().seq(next_seq_);
-    bool ok = writer_->write(sample);
+    sample->header().seq(seq);
+    const bool ok = writer_->write(sample);
     if (!ok && loan != nullptr) writer_->discard_loan(loan);
-    if (ok) ++next_seq_;
     return ok;
   }
 

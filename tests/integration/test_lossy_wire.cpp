@@ -340,8 +340,8 @@ void expect_sound(const Outcome& o, const Fault& f) {
   EXPECT_EQ(o.stops_not_zero, 0u) << context;
 
   // Every write the simulation attempted went out. (A reliable writer that blocks, seen once
-  // on the camera of a heavily loaded machine, fails writes and can reuse a seq: the gap counts
-  // below would then be the wire's, not the fault injection's.)
+  // on the camera of a heavily loaded machine, fails writes; each consumes its seq, so the gap
+  // counts below would then be the wire's as well as the fault injection's.)
   EXPECT_EQ(json_int(o.sim_stats, "failed_writes"), 0) << o.sim_stats;
 
   // The simulation dropped what it was asked to (its own count, seeded), and the controller's

@@ -5,10 +5,10 @@
 // timeout); restoring it must let the robot drive on. What the other integration tests cannot
 // show on one host: DDS over a real UDP path, and a link that goes away under a running robot.
 //
-// Shared memory is ruled out, not only unused: bcnav participants use UDP alone
-// (idl/wire/participant.cpp), and each program gets a /dev/shm of its own (a tmpfs in the
-// mount namespace `ip netns exec` makes), so the camera's data-sharing has nothing in common on
-// the two sides either.
+// Shared memory is ruled out, not only unused: each program gets a /dev/shm of its own (a
+// tmpfs in the mount namespace `ip netns exec` makes), so Fast DDS's shared-memory transport
+// and the camera's data-sharing have nothing in common on the two sides, whatever a Fast DDS
+// XML default profile (FASTRTPS_DEFAULT_PROFILES_FILE, which the programs apply) says.
 //
 // Needs root or CAP_NET_ADMIN + CAP_SYS_ADMIN and iproute2; skipped with the reason otherwise.
 #include <gtest/gtest.h>
