@@ -664,6 +664,17 @@ TEST(PeerFaults, LockstepSimulationKilledARestartIsFollowedAndCounted) {
 
 // ---- 4. each kill 20 times -------------------------------------------------------------------
 
+// What a kill loop may leave in /dev/shm once every process is gone (removed afterwards). Fast
+// DDS reclaims what the shared-memory transport leaves: a dead peer's ports are taken over by
+// the next participant that opens them, and the survivor removes a dead peer's segment once
+// its lock is free (checked every 5 s). A handful may be left at the end, not one per kill.
+// Data-sharing segments (the camera writer's) are removed only by their owner: one per kill.
+void expect_shm_reclaimed(ShmLedger& shm, const std::string& what) {
+  const ShmLedger::Left left = shm.leftover(what, kLoopKills, true);
+  EXPECT_LE(left.transport + left.ports, 12);
+  EXPECT_LE(left.datasharing, kLoopKills);
+}
+
 TEST(PeerFaultLoop, RealTimeSimulationKilledTwentyTimes) {
   const int domain = test::test_domain(64);
   ShmLedger shm;
@@ -719,14 +730,7 @@ TEST(PeerFaultLoop, RealTimeSimulationKilledTwentyTimes) {
       "drives again %.2f s (mean) / %.2f s (worst) after each new bcnav-sim\n",
       kLoopKills, worst_ticks, resume_sum / (kLoopKills + 1), resume_max);
   EXPECT_EQ(json_int(read_file(cstats), "link: robot lost"), kLoopKills) << read_file(cstats);
-  const ShmLedger::Left left = shm.leftover("realtime sim kill loop", kLoopKills, true);
-  // Fast DDS reclaims what the shared-memory transport leaves: a dead peer's ports are taken
-  // over by the next participant that opens them, and the survivor removes a dead peer's
-  // segment once its lock is free (checked every 5 s). A handful may be left at the end, not
-  // one per kill.
-  EXPECT_LE(left.transport + left.ports, 12);
-  // Data-sharing segments (the camera writer's) are removed only by their owner.
-  EXPECT_LE(left.datasharing, kLoopKills);
+  expect_shm_reclaimed(shm, "realtime sim kill loop");
 }
 
 TEST(PeerFaultLoop, RealTimeControllerKilledTwentyTimes) {
@@ -791,9 +795,7 @@ TEST(PeerFaultLoop, RealTimeControllerKilledTwentyTimes) {
   // One timeout per kill, and one after the last controller's clean exit.
   EXPECT_GE(json_int(stats, "command_timeouts"), kLoopKills) << stats;
   EXPECT_LT(hold_max, kCommandTimeoutS + 1.5);
-  const ShmLedger::Left left = shm.leftover("realtime controller kill loop", kLoopKills, true);
-  EXPECT_LE(left.transport + left.ports, 12);
-  EXPECT_LE(left.datasharing, kLoopKills);
+  expect_shm_reclaimed(shm, "realtime controller kill loop");
 }
 
 TEST(PeerFaultLoop, LockstepSimulationKilledTwentyTimes) {
@@ -839,9 +841,7 @@ TEST(PeerFaultLoop, LockstepSimulationKilledTwentyTimes) {
       "new bcnav-sim answered at most %.2f s after its start\n",
       kLoopKills, json_int(stats, "clock_restarts"), resume_max);
   EXPECT_EQ(json_int(stats, "clock_restarts"), kLoopKills) << stats;
-  const ShmLedger::Left left = shm.leftover("lockstep sim kill loop", kLoopKills, true);
-  EXPECT_LE(left.transport + left.ports, 12);
-  EXPECT_LE(left.datasharing, kLoopKills);
+  expect_shm_reclaimed(shm, "lockstep sim kill loop");
 }
 
 }  // namespace
