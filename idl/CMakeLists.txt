@@ -55,7 +55,7 @@ add_custom_command(
   COMMENT "schema_text: embedding the IDL text of the wire types"
   VERBATIM)
 
-add_library(bcnav_wire STATIC wire/topics.cpp wire/participant.cpp wire/endpoints.cpp
+add_library(bcnav_wire STATIC wire/topics.cpp wire/participant.cpp wire/participant_id.cpp wire/endpoints.cpp
             wire/schema_text.cpp ${schema_text_inc})
 target_include_directories(bcnav_wire PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen/wire)
 target_link_libraries(bcnav_wire PUBLIC bcnav_msgs)

@@ -1,11 +1,16 @@
 #include "idl/wire/participant.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 
 #include "bcnav_msgs/ActivationsTypeObject.h"
@@ -17,6 +22,7 @@
 #include "bcnav_msgs/Pose2DTypeObject.h"
 #include "bcnav_msgs/SampleHeaderTypeObject.h"
 #include "bcnav_msgs/SimTickTypeObject.h"
+#include "idl/wire/participant_id.hpp"
 
 namespace bcnav::wire {
 
@@ -62,8 +68,96 @@ dds::DomainParticipantQos base_participant_qos(const std::string& name) {
   dds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
   // Transports: Fast DDS's defaults (shared memory on one machine, UDPv4). UDPv4 alone was
-  // tried and not kept (docs/reliability.md, the open finding).
+  // tried and not kept (docs/reliability.md, "a restarted peer that was never reached").
   return qos;
+}
+
+namespace {
+
+// The ids of this process's participants (Fast DDS refuses a second participant with an id
+// already used in the process), and the mutex that also orders their choice.
+std::mutex& id_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<const dds::DomainParticipant*, int>& ids_in_use() {
+  static std::map<const dds::DomainParticipant*, int> ids;
+  return ids;
+}
+
+// Held while a process chooses an id and creates its participant, so that two processes
+// starting on one domain at the same moment do not take the same id. flock(): released when
+// the process dies, however it dies.
+class DomainIdLock {
+ public:
+  explicit DomainIdLock(int domain) {
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("bcnav-participant-ids-" + std::to_string(domain) + ".lock");
+    fd_ = open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd_ >= 0 && flock(fd_, LOCK_EX) != 0) {
+      close(fd_);
+      fd_ = -1;  // unlocked: the choice is still made, only not ordered with other processes
+    }
+  }
+  ~DomainIdLock() {
+    if (fd_ >= 0) close(fd_);  // closing releases the lock
+  }
+  DomainIdLock(const DomainIdLock&) = delete;
+  DomainIdLock& operator=(const DomainIdLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+UnicastPortRule port_rule(const dds::DomainParticipantQos& qos) {
+  const auto& p = qos.wire_protocol().port;
+  return UnicastPortRule{.base = p.portBase,
+                         .domain_gain = p.domainIDGain,
+                         .participant_gain = p.participantIDGain,
+                         .metatraffic_offset = p.offsetd1,
+                         .user_offset = p.offsetd3};
+}
+
+}  // namespace
+
+dds::DomainParticipant* create_domain_participant(int domain, dds::DomainParticipantQos qos,
+                                                  dds::DomainParticipantListener* listener,
+                                                  const dds::StatusMask& mask) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  const auto dds_domain = static_cast<dds::DomainId_t>(domain);
+  if (qos.wire_protocol().participant_id >= 0) {
+    return factory->create_participant(dds_domain, qos, listener, mask);
+  }
+  std::lock_guard lock(id_mutex());
+  const DomainIdLock others(domain);
+  std::set<int> taken;
+  for (const auto& [p, id] : ids_in_use()) taken.insert(id);
+  const std::optional<int> id = unused_participant_id(domain, port_rule(qos), "/dev/shm", taken);
+  if (!id) {
+    static std::once_flag once;
+    std::call_once(once, [domain] {
+      std::fprintf(stderr,
+                   "bcnav: every participant id of DDS domain %d has shared-memory ports left by "
+                   "processes that died; `fastdds shm clean` removes them (docs/reliability.md). "
+                   "Fast DDS chooses the id: a peer of a process that died may not reach its "
+                   "successor\n",
+                   domain);
+    });
+    return factory->create_participant(dds_domain, qos, listener, mask);
+  }
+  qos.wire_protocol().participant_id = *id;
+  dds::DomainParticipant* p = factory->create_participant(dds_domain, qos, listener, mask);
+  if (p != nullptr) ids_in_use()[p] = *id;
+  return p;
+}
+
+void delete_domain_participant(dds::DomainParticipant* participant) {
+  if (participant == nullptr) return;
+  // Under the mutex: its id is free for a new participant only once it no longer exists.
+  std::lock_guard lock(id_mutex());
+  participant->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  ids_in_use().erase(participant);
 }
 
 SecureFiles secure_files(const std::string& dir, const std::string& identity) {
@@ -130,8 +224,7 @@ Participant::Participant(const ParticipantOptions& options)
   // without having been built with them.
   qos.wire_protocol().builtin.typelookup_config.use_server = true;
   qos.wire_protocol().builtin.typelookup_config.use_client = options.type_lookup_client;
-  participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<dds::DomainId_t>(options.domain), qos);
+  participant_ = create_domain_participant(options.domain, qos);
   if (participant_ == nullptr) {
     throw std::runtime_error(
         "cannot create DDS participant on domain " + std::to_string(options.domain) +
@@ -147,9 +240,7 @@ Participant::Participant(const ParticipantOptions& options)
 }
 
 Participant::~Participant() {
-  if (participant_ == nullptr) return;
-  participant_->delete_contained_entities();
-  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  delete_domain_participant(participant_);
 }
 
 dds::Topic& Participant::topic(const TopicSpec& spec, dds::TypeSupport type) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -68,6 +69,18 @@ SecureFiles secure_files(const std::string& dir, const std::string& identity);
 // The QoS every bcnav participant starts from, the introspection tools' too: Fast DDS's default
 // profile (an XML file's, when FASTRTPS_DEFAULT_PROFILES_FILE names one), named `name`.
 dds::DomainParticipantQos base_participant_qos(const std::string& name);
+
+// Creates a participant on `domain` with `qos`, a listener and its mask. Unless `qos` fixes a
+// participant id (an XML profile may), it gets unused_participant_id() (participant_id.hpp):
+// one whose shared-memory ports no process ever listened on, chosen while holding a lock that
+// other bcnav processes starting on the same domain wait for. nullptr when the middleware
+// refuses. Every bcnav participant, the introspection tools' too, is made here and deleted
+// with delete_domain_participant().
+dds::DomainParticipant* create_domain_participant(
+    int domain, dds::DomainParticipantQos qos, dds::DomainParticipantListener* listener = nullptr,
+    const dds::StatusMask& mask = dds::StatusMask::all());
+// Deletes what create_domain_participant() made (its contained entities first).
+void delete_domain_participant(dds::DomainParticipant* participant);
 
 // Sets the DDS-Security properties (PKI-DH authentication, Access-Permissions access control,
 // AES-GCM-GMAC encryption) of `identity` in `dir` on `qos`. Every bcnav participant, the

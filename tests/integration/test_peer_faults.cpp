@@ -718,9 +718,7 @@ TEST(PeerFaultLoop, RealTimeSimulationKilledTwentyTimes) {
       const StopAfterKill s = stop_after_kill(w, monotonic_ns());
       worst_ticks = std::max(worst_ticks, s.ticks_to_stop);
       // Past the link's silence limit (hal/dds, 0.5 s): each kill is one "link lost" episode.
-      // And 1.5 s in all before the next simulation: one started sooner was, now and then, never
-      // driven (the open finding of docs/reliability.md, as in the lockstep loop).
-      std::this_thread::sleep_for(1400ms);
+      std::this_thread::sleep_for(500ms);
       EXPECT_LE(s.ticks_to_stop, 3) << "iteration " << i << describe(w, s, kill_ns);
       EXPECT_EQ(s.moving_after_stop, 0) << "iteration " << i << describe(w, s, kill_ns);
     }
@@ -777,10 +775,8 @@ TEST(PeerFaultLoop, RealTimeControllerKilledTwentyTimes) {
           3s))
           << "iteration " << i << ": the robot was not held" << describe_poses(w, kill_ns);
       hold_max = std::max(hold_max, seconds(still_ns - kill_ns));
-      // 1.5 s from the kill before the next controller (docs/reliability.md, open finding).
-      const std::int64_t next_ns = kill_ns + 3 * kSecond / 2;
-      if (monotonic_ns() < next_ns)
-        std::this_thread::sleep_for(std::chrono::nanoseconds(next_ns - monotonic_ns()));
+      // The next controller at once: it takes a participant id of its own, so the simulation
+      // reaches it (idl/wire/participant_id.hpp).
     }
     std::this_thread::sleep_for(300ms);
     EXPECT_GT(w.poses().back().received_ns, monotonic_ns() - kSecond / 2)
@@ -828,11 +824,10 @@ TEST(PeerFaultLoop, LockstepSimulationKilledTwentyTimes) {
       }
       kill_hard(sim);
       old = sessions(w);
-      // As in the single case: a new simulation started at once after a SIGKILL was, about
-      // once in ten restarts, never answered (its tick 0 resent for 60 s while the controller
-      // had matched it: Fast DDS's shared-memory port of the dead process, docs/reliability.md).
-      // With 1.5 s between the kill and the new simulation it has not been seen here.
-      std::this_thread::sleep_for(1500ms);
+      // The next simulation at once. Before each process took a participant id of its own
+      // (idl/wire/participant_id.hpp), one started at once was, from about the twentieth
+      // restart on, never answered: it took the dead one's id, and the controller kept writing
+      // to the dead one's shared-memory port (docs/reliability.md).
     }
   }
   const std::string stats = read_file(cstats);

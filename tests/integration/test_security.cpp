@@ -254,8 +254,14 @@ TEST(Security, SecureRecordingReplays) {
         {"--secure", dir, "--domain", d, "--clock", "lockstep", "--world", "train_open_square",
          "--duration", "5", "--peer-wait", "60", "--min-readers", "2", "--print-every", "0"},
         temp_path("secure_rec_sim.log"));
-    ASSERT_EQ(controller.wait(180s), 0) << read_file(temp_path("secure_rec_ctl.log"));
-    ASSERT_EQ(sim.wait(30s), 0) << read_file(temp_path("secure_rec_sim.log"));
+    // The simulation first: it gives up after --peer-wait when its readers never match, and
+    // then says which; the controller would wait for a clock.
+    const auto all_logs = [&] {
+      return "--- simulation:\n" + sim.log_tail(40) + "--- controller:\n" +
+             controller.log_tail(40) + "--- recorder:\n" + rec.log_tail(40);
+    };
+    ASSERT_EQ(sim.wait(180s), 0) << all_logs();
+    ASSERT_EQ(controller.wait(30s), 0) << all_logs();
     std::this_thread::sleep_for(500ms);
     rec.signal(SIGINT);
     ASSERT_EQ(rec.wait(30s), 0) << read_file(temp_path("secure_rec.log"));

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -230,15 +229,11 @@ class OwnParticipant {
   explicit OwnParticipant(int domain) {
     dds::DomainParticipantQos qos = bcnav::wire::base_participant_qos("topic-tool-test");
     qos.wire_protocol().builtin.typelookup_config.use_server = true;
-    p = dds::DomainParticipantFactory::get_instance()->create_participant(
-        static_cast<dds::DomainId_t>(domain), qos);
+    p = bcnav::wire::create_domain_participant(domain, qos);
     pub = p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     sub = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   }
-  ~OwnParticipant() {
-    p->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(p);
-  }
+  ~OwnParticipant() { bcnav::wire::delete_domain_participant(p); }
   dds::DomainParticipant* p;
   dds::Publisher* pub;
   dds::Subscriber* sub;

@@ -99,8 +99,9 @@ RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monit
     Child* rec = run.record_args.empty() ? nullptr : &w.start("bcnav-record", run.record_args);
     Child& ctl = w.start("bcnav-controller", run.controller_args);
 
-    // The recorder must have seen the controller's topics before the simulation starts, or
-    // their first samples would be missing from the file.
+    // The recorder must be recording the controller's topics (its readers matched the
+    // controller's writers) before the simulation starts, or their first samples would be
+    // missing from the file.
     if (rec != nullptr) {
       const auto deadline = Clock::now() + o.recorder_ready_within;
       for (;;) {
@@ -121,7 +122,7 @@ RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monit
           }
         }
         if (Clock::now() > deadline) {
-          w.fail(*rec, "did not see the controller's topics within " +
+          w.fail(*rec, "was not recording the controller's topics within " +
                            std::to_string(o.recorder_ready_within.count()) + " s");
           return finish();
         }

@@ -6,7 +6,6 @@
 #include <fastrtps/types/DynamicType.h>
 
 #include <cstdlib>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <iostream>
 #include <stdexcept>
@@ -35,18 +34,16 @@ IntrospectionParticipant::IntrospectionParticipant(int domain, const std::string
   // Every discovery callback, type callbacks included, but no data callbacks: those belong to
   // the readers' own listeners.
   dds::StatusMask mask = dds::StatusMask::none();
-  participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<dds::DomainId_t>(domain), qos, this, mask);
+  participant_ = wire::create_domain_participant(domain, qos, this, mask);
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(domain));
   }
   graph_.add_local_prefix(participant_->guid().guidPrefix);
   dds::DomainParticipantQos rqos = wire::base_participant_qos(name + "-readers");
   if (!secure_dir.empty()) wire::apply_security(rqos, secure_dir, identity);
-  readers_ = dds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<dds::DomainId_t>(domain), rqos);
+  readers_ = wire::create_domain_participant(domain, rqos);
   if (readers_ == nullptr) {
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    wire::delete_domain_participant(participant_);
     throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(domain));
   }
   graph_.add_local_prefix(readers_->guid().guidPrefix);
@@ -54,11 +51,9 @@ IntrospectionParticipant::IntrospectionParticipant(int domain, const std::string
 }
 
 IntrospectionParticipant::~IntrospectionParticipant() {
-  readers_->delete_contained_entities();
-  dds::DomainParticipantFactory::get_instance()->delete_participant(readers_);
+  wire::delete_domain_participant(readers_);
   participant_->set_listener(nullptr);
-  participant_->delete_contained_entities();
-  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  wire::delete_domain_participant(participant_);
 }
 
 void IntrospectionParticipant::on_participant_discovery(dds::DomainParticipant*,

@@ -41,6 +41,7 @@ struct Recorder::Stream {
   std::atomic<std::uint64_t> bytes{0};
   std::atomic<std::uint64_t> gaps{0};
   std::atomic<std::uint64_t> dropped{0};
+  bool announced = false;        // poll() has returned it: it has its channel and a matched writer
   std::uint64_t lost_final = 0;  // the reader's sample-lost count when it was deleted
   std::map<introspect::rtps::GUID_t, std::int64_t> last_seq;  // listener thread only
 
@@ -106,13 +107,24 @@ std::vector<std::string> Recorder::poll(std::vector<std::string>& notes) {
       return participant_.types().resolve(type, options_.type_timeout);
     }));
   }
-  std::vector<std::string> added;
   for (std::size_t i = 0; i < fresh.size(); ++i) {
     auto& [s, t] = fresh[i];
     open_channel(*s, t, resolving[i].get(), notes);
-    added.push_back(s->topic);
   }
-  return added;
+
+  // 3. A topic is being recorded once its reader has matched a writer: from then on what that
+  // writer publishes reaches the file (on a secure domain the match may come well after the
+  // topic was discovered).
+  std::vector<std::string> recording;
+  std::lock_guard lock(mutex_);
+  for (auto& [name, s] : streams_) {
+    if (s->announced || !s->reader || s->reader->matched_writers() == 0) continue;
+    std::lock_guard stream_lock(s->mutex);
+    if (!s->channel) continue;
+    s->announced = true;
+    recording.push_back(name);
+  }
+  return recording;
 }
 
 void Recorder::open_channel(Stream& s, const introspect::TopicInfo& t,

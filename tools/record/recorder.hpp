@@ -54,8 +54,10 @@ class Recorder {
   // Subscribes to topics that appeared since the last call, at once (raw, no type needed), so
   // nothing published while their types are being resolved is missed: those samples wait in
   // the stream and are queued as soon as the topic has its channel. Types are resolved in
-  // parallel. Returns the topics added; messages about them (a type that did not resolve, a
-  // failed reader) go to `notes`.
+  // parallel. Returns the topics that are now being recorded (each once): channel open and a
+  // writer matched, so what it publishes from now on reaches the file. A topic whose writers
+  // never match (a QoS it cannot follow) is never returned. Messages about topics (a type that
+  // did not resolve, a failed reader) go to `notes`.
   std::vector<std::string> poll(std::vector<std::string>& notes);
   // Deletes the readers: no sample arrives after this returns.
   void unsubscribe();
