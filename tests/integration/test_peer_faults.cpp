@@ -713,7 +713,9 @@ TEST(PeerFaultLoop, RealTimeSimulationKilledTwentyTimes) {
       kill_hard(sim);
       ASSERT_TRUE(
           eventually([&] { return stop_after_kill(w, monotonic_ns()).ticks_to_stop > 0; }, 3s))
-          << "iteration " << i << ": no stop after the kill";
+          << "iteration " << i << ": no stop after the kill"
+          << describe(w, stop_after_kill(w, monotonic_ns()), kill_ns) << "\n"
+          << controller.log_tail(20);
       std::this_thread::sleep_for(100ms);
       const StopAfterKill s = stop_after_kill(w, monotonic_ns());
       worst_ticks = std::max(worst_ticks, s.ticks_to_stop);

@@ -15,7 +15,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(RunEntry, id, variant, cells, po
                                                 phase, cycle, mode, world, world_path, spawn,
                                                 episode, duration_s, dir, recording, event_log,
                                                 controller_stats, sim_stats, weights_in,
-                                                weights_out, status, error, wall_s)
+                                                weights_out, status, error, startup_failures,
+                                                wall_s)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Manifest, protocol, segment_s, cycles,
                                                 test_episode_s, test_episodes_per_world,
                                                 train_worlds, test_worlds, variants, seeds, infer,

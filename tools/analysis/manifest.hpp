@@ -38,6 +38,9 @@ struct RunEntry {
   std::string weights_out;         // saved by the controller at the end
   std::string status = "pending";  // pending | done | failed | interrupted
   std::string error;               // for failed / interrupted: which process, what happened
+  // Attempts whose processes never connected (no tick) and were started again, oldest first:
+  // each one's error; their logs are in <dir>/attempt-<n>/.
+  std::vector<std::string> startup_failures;
   double wall_s = 0;
 };
 

@@ -74,9 +74,10 @@ struct Watch {
 
 }  // namespace
 
-RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monitor& monitor,
-                      const RunTicker& ticker) {
-  const PlannedRun run = o.domain >= 0 ? on_domain(planned, o.domain) : planned;
+namespace {
+
+RunResult execute_attempt(const PlannedRun& run, const ExecutorOptions& o, Monitor& monitor,
+                          const RunTicker& ticker) {
   const auto t0 = Clock::now();
   Watch w{run, o, {}, {}};
   const fs::path dir = fs::path(o.out_dir) / run.entry.dir;
@@ -124,6 +125,7 @@ RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monit
         if (Clock::now() > deadline) {
           w.fail(*rec, "was not recording the controller's topics within " +
                            std::to_string(o.recorder_ready_within.count()) + " s");
+          w.result.never_connected = true;
           return finish();
         }
         std::this_thread::sleep_for(50ms);
@@ -164,6 +166,7 @@ RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monit
       if (!s.any_tick) {
         if (now - sim_started > o.first_tick_within) {
           w.fail(sim, "sent no tick within " + std::to_string(o.first_tick_within.count()) + " s");
+          w.result.never_connected = true;
           return finish();
         }
         continue;
@@ -177,6 +180,7 @@ RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monit
           w.fail(ctl, "hangs: no answer to the simulation's tick" + stuck);
         else
           w.fail(sim, "hangs: tick answered but no new tick" + stuck);
+        w.result.never_connected = !s.any_answer;  // not one tick answered: never connected
         return finish();
       }
     }
@@ -199,6 +203,42 @@ RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monit
     return finish();
   }
   return finish();
+}
+
+// Moves what a failed attempt left in the run's folder into <dir>/attempt-<n>/, so the next
+// attempt starts clean and the failed one's logs are kept.
+void keep_attempt(const fs::path& dir, int n) {
+  const fs::path keep = dir / ("attempt-" + std::to_string(n));
+  std::error_code ec;
+  fs::create_directories(keep, ec);
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("attempt-", 0) == 0) continue;
+    if (name == "commands.txt") continue;  // the next attempt writes the same
+    fs::rename(e.path(), keep / name, ec);
+  }
+}
+
+}  // namespace
+
+RunResult execute_run(const PlannedRun& planned, const ExecutorOptions& o, Monitor& monitor,
+                      const RunTicker& ticker) {
+  const PlannedRun run = o.domain >= 0 ? on_domain(planned, o.domain) : planned;
+  std::vector<std::string> failures;
+  double wall_s = 0;
+  for (int attempt = 1;; ++attempt) {
+    RunResult r = execute_attempt(run, o, monitor, ticker);
+    wall_s += r.wall_s;
+    const bool again = r.outcome == RunOutcome::kFailed && r.never_connected &&
+                       attempt < o.startup_attempts && !o.stopping();
+    if (!again) {
+      r.wall_s = wall_s;
+      r.startup_failures = std::move(failures);
+      return r;
+    }
+    failures.push_back(r.error);
+    keep_attempt(fs::path(o.out_dir) / run.entry.dir, attempt);
+  }
 }
 
 }  // namespace bcnav::tools::experiment

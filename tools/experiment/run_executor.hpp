@@ -1,12 +1,14 @@
 // One run: the recorder, the controller, the simulation - started in the order that makes the
 // recording complete from tick 0 - then watched until all have exited, a child failed or hung,
-// or the user asked to stop. Whatever happens, no child outlives execute_run().
+// or the user asked to stop; started once more when its processes never connected. Whatever
+// happens, no child outlives execute_run().
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "hal/common/stop_signal.hpp"
 #include "tools/experiment/monitor.hpp"
@@ -24,6 +26,11 @@ struct ExecutorOptions {
   std::chrono::seconds recorder_ready_within{30};
   std::chrono::seconds recorder_stop_within{10};
   std::chrono::seconds stop_grace{5};
+  // A run whose processes never connected (the recorder matched no writer of the controller,
+  // or the simulation sent no tick) is started again with fresh processes, up to this many
+  // attempts in all: on a loaded machine a secure handshake is now and then never completed
+  // (docs/reliability.md). A failure after the first tick is never retried.
+  int startup_attempts = 2;
   int domain = -1;  // >= 0: the run's processes go on this domain (one per side-by-side job)
   std::string secure_dir{};  // DDS-Security folder of the runs: the monitor reads as "inspector"
   // Set when another job's run failed: this run stops its children like on Ctrl-C.
@@ -36,9 +43,11 @@ enum class RunOutcome { kDone, kFailed, kInterrupted };
 
 struct RunResult {
   RunOutcome outcome = RunOutcome::kDone;
-  std::string error;   // one line: which process (and pid), what happened
-  std::string detail;  // the last lines of that process's log
-  double wall_s = 0;
+  std::string error;                          // one line: which process (and pid), what happened
+  std::string detail;                         // the last lines of that process's log
+  bool never_connected = false;               // failed before the first tick: may be started again
+  std::vector<std::string> startup_failures;  // errors of earlier attempts, oldest first
+  double wall_s = 0;                          // of every attempt
 };
 
 // Called about every 100 ms while the run goes, for the progress line.

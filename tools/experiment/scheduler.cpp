@@ -98,6 +98,12 @@ class Plan {
                : r.outcome == RunOutcome::kFailed ? "failed"
                                                   : "interrupted";
     e.error = r.error;
+    e.startup_failures = r.startup_failures;
+    for (const std::string& f : r.startup_failures) {
+      progress_.message("bcnav-experiment: run " + std::to_string(i + 1) + "/" +
+                        std::to_string(runs_.size()) + ": its processes never connected (" + f +
+                        "); started it again\n");
+    }
     if (r.outcome == RunOutcome::kDone) {
       if (const std::string err = copy_weights(run, e); !err.empty()) {
         e.status = "failed";

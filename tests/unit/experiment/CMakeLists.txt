@@ -34,3 +34,10 @@ if(TARGET bcnav-experiment)
                        bcnav_experiment.generated_excludes_train_worlds
                        PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# One run's supervision with stand-in programs (shell scripts): the start-up retry.
+if(TARGET bcnav_experiment_runner)
+  bcnav_gtest(test_run_executor LABEL unit
+    SOURCES test_run_executor.cpp
+    LIBS bcnav_experiment_runner)
+endif()
