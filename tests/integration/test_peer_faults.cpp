@@ -210,20 +210,23 @@ bool pose_moving_after(const WireWatch& w, std::int64_t since_ns) {
   return false;
 }
 
-// After a SIGKILL of the simulation at kill_ns: the controller's commands stamped after the last
-// scan the test saw, in order, and the 1-based position of the first stop among them (0: none).
+// After a SIGKILL of the simulation at kill_ns: the controller's commands stamped after both the
+// kill and the last scan the test saw, in order, and the 1-based position of the first stop
+// among them (0: none). A tick between the last scan and the kill drove on fresh data: it is
+// not one of the ticks the promise counts.
 struct StopAfterKill {
   int ticks_to_stop = 0;
   int moving_after_stop = 0;  // commands that still move the robot after the first stop
   std::int64_t last_scan_ns = 0;
   std::int64_t first_stop_ns = 0;
 };
-StopAfterKill stop_after_kill(const WireWatch& w, std::int64_t until_ns) {
+StopAfterKill stop_after_kill(const WireWatch& w, std::int64_t kill_ns, std::int64_t until_ns) {
   StopAfterKill r;
   for (std::int64_t s : w.scan_stamps()) r.last_scan_ns = std::max(r.last_scan_ns, s);
+  const std::int64_t from_ns = std::max(r.last_scan_ns, kill_ns);
   std::vector<DriveRow> after;
   for (const DriveRow& d : w.drives()) {
-    if (d.stamp_ns > r.last_scan_ns && d.stamp_ns < until_ns) after.push_back(d);
+    if (d.stamp_ns > from_ns && d.stamp_ns < until_ns) after.push_back(d);
   }
   std::sort(after.begin(), after.end(),
             [](const DriveRow& a, const DriveRow& b) { return a.stamp_ns < b.stamp_ns; });
@@ -486,14 +489,15 @@ TEST(PeerFaults, RealTimeSimulationKilledStopsTheRobotAndANewOneDrivesOn) {
   std::this_thread::sleep_for(300ms);  // a few more stops on the wire
   EXPECT_FALSE(controller.poll()) << controller.describe_status() << "\n" << read_file(clog);
 
-  const StopAfterKill stop = stop_after_kill(w, monotonic_ns());
+  const StopAfterKill stop = stop_after_kill(w, kill_ns, monotonic_ns());
   std::printf(
       "[peer-faults] realtime sim SIGKILL: drive commands zero on controller tick %d after the "
-      "last scan (%.0f ms after it, %.0f ms after the kill); status 'link: robot lost' %.2f s "
+      "kill (%.0f ms after the last scan, %.0f ms after the kill); status 'link: robot lost' %.2f "
+      "s "
       "after the kill (status is 1 Hz)\n",
       stop.ticks_to_stop, seconds(stop.first_stop_ns - stop.last_scan_ns) * 1e3,
       seconds(stop.first_stop_ns - kill_ns) * 1e3, seconds(lost->stamp_ns - kill_ns));
-  EXPECT_GE(stop.ticks_to_stop, 1) << "no stop command after the last scan";
+  EXPECT_GE(stop.ticks_to_stop, 1) << "no stop command after the kill";
   EXPECT_LE(stop.ticks_to_stop, 3);
   EXPECT_EQ(stop.moving_after_stop, 0) << "the robot was driven again without a simulation";
   // Every command from the one that declared the link lost on is a stop.
@@ -711,13 +715,13 @@ TEST(PeerFaultLoop, RealTimeSimulationKilledTwentyTimes) {
       }
       const std::int64_t kill_ns = monotonic_ns();
       kill_hard(sim);
-      ASSERT_TRUE(
-          eventually([&] { return stop_after_kill(w, monotonic_ns()).ticks_to_stop > 0; }, 3s))
+      ASSERT_TRUE(eventually(
+          [&] { return stop_after_kill(w, kill_ns, monotonic_ns()).ticks_to_stop > 0; }, 3s))
           << "iteration " << i << ": no stop after the kill"
-          << describe(w, stop_after_kill(w, monotonic_ns()), kill_ns) << "\n"
+          << describe(w, stop_after_kill(w, kill_ns, monotonic_ns()), kill_ns) << "\n"
           << controller.log_tail(20);
       std::this_thread::sleep_for(100ms);
-      const StopAfterKill s = stop_after_kill(w, monotonic_ns());
+      const StopAfterKill s = stop_after_kill(w, kill_ns, monotonic_ns());
       worst_ticks = std::max(worst_ticks, s.ticks_to_stop);
       // Past the link's silence limit (hal/dds, 0.5 s): each kill is one "link lost" episode.
       std::this_thread::sleep_for(500ms);
