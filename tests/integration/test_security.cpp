@@ -254,8 +254,8 @@ TEST(Security, SecureRecordingReplays) {
         {"--secure", dir, "--domain", d, "--clock", "lockstep", "--world", "train_open_square",
          "--duration", "5", "--peer-wait", "60", "--min-readers", "2", "--print-every", "0"},
         temp_path("secure_rec_sim.log"));
-    // The simulation first: it gives up after --peer-wait when its readers never match, and
-    // then says which; the controller would wait for a clock.
+    // Every process's log when the run does not end: after --peer-wait the simulation
+    // publishes tick 0 whether or not its readers matched, and resends it until answered.
     const auto all_logs = [&] {
       return "--- simulation:\n" + sim.log_tail(40) + "--- controller:\n" +
              controller.log_tail(40) + "--- recorder:\n" + rec.log_tail(40);
