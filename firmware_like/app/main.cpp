@@ -6,6 +6,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "firmware_like/app/boards.hpp"
 #include "firmware_like/app/console.hpp"
@@ -66,8 +67,18 @@ std::unique_ptr<control::Learner> make_learner(const app::Options& o, bool threa
   auto master = nn::make_model(o.net, outputs, mo);
   std::printf("[bcnav-controller] network %s\n", master->describe().c_str());
   if (o.net == nn::Shape::kConv) {
-    std::printf("[bcnav-controller] optimizer %s, loss %s\n",
-                nn::describe(mo.conv.optimizer).c_str(), nn::to_string(mo.conv.loss));
+    std::string weights = "all 1";
+    if (!mo.conv.output_weights.empty()) {
+      weights.clear();
+      for (const float w : mo.conv.output_weights) {
+        char v[16];
+        std::snprintf(v, sizeof v, "%s%g", weights.empty() ? "" : " ", static_cast<double>(w));
+        weights += v;
+      }
+    }
+    std::printf("[bcnav-controller] optimizer %s, loss %s, cell weights %s\n",
+                nn::describe(mo.conv.optimizer).c_str(), nn::to_string(mo.conv.loss),
+                weights.c_str());
   }
   if (!o.weights.empty()) {
     if (auto err = load_weights(*master, o.weights, o)) throw std::invalid_argument(*err);

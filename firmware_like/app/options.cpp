@@ -3,6 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <map>
+#include <numbers>
+#include <vector>
+
+#include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/cells/front_cells.hpp"
 
 namespace bcnav::fw::app {
 
@@ -74,6 +79,12 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
   app.add_option("--loss", loss, "conv: mse | bce (on the sigmoid outputs)")
       ->check(CLI::IsMember({"mse", "bce"}))
       ->capture_default_str();
+  double rear_weight = 1.0;
+  app.add_option("--rear-weight", rear_weight,
+                 "conv, boundary cells: loss weight of the cells more than 45 degrees off ahead "
+                 "(the camera sees +-28 degrees; 1 = every cell alike)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app.add_option("--batch", o.replay_options.batch, "replay: minibatch size B")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
@@ -101,6 +112,11 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
                  "a boundary cell's distance: ray (the ray in its direction, the paper) | "
                  "sector-min (minimum over its sector)")
       ->check(CLI::IsMember({"ray", "sector-min"}))
+      ->capture_default_str();
+  app.add_option("--approach-min", c.laser_policy.approach_min_m,
+                 "laser policy: each forward leg ends at a distance drawn in [this, 2 m] "
+                 "instead of at 2 m, so training frames show walls close up; 0 = the paper's rule")
+      ->check(CLI::Range(0.0, 2.0))
       ->capture_default_str();
   app.add_option("--k", c.labels.k, "boundary-cell constant k (1 within sqrt(k) m)")
       ->check(CLI::PositiveNumber)
@@ -222,13 +238,20 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
     c.monitor.image_width = static_cast<std::uint16_t>(o.model.conv_input);
     c.monitor.image_height = static_cast<std::uint16_t>(o.model.conv_input);
     if (const std::string e = nn::check(opt); !e.empty()) return fail("--lr-schedule", e);
+    if (app.count("--rear-weight") > 0) {
+      if (!cells::is_boundary(c.labels.kind))
+        return fail("--rear-weight", "is for boundary cells (b8, b12, b24)");
+      o.model.conv.output_weights =
+          cells::front_cell_weights(c.labels.kind, rear_weight, std::numbers::pi / 4.0);
+    }
   } else if (app.count("--optimizer") + app.count("--lr-schedule") + app.count("--lr-steps") +
                  app.count("--warmup") + app.count("--loss") + app.count("--ema") +
-                 app.count("--weight-decay") + app.count("--net-input") >
+                 app.count("--weight-decay") + app.count("--net-input") +
+                 app.count("--rear-weight") >
              0) {
     return fail("--net",
                 "--optimizer, --lr-schedule, --lr-steps, --warmup, --loss, --ema, "
-                "--weight-decay and --net-input are for --net conv (the paper's "
+                "--weight-decay, --rear-weight and --net-input are for --net conv (the paper's "
                 "networks train with SGD-Nesterov at their own input size)");
   }
   o.replay = replay_n > 0;

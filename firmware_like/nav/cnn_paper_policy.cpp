@@ -5,12 +5,9 @@
 
 #include "firmware_like/cells/angles.hpp"
 #include "firmware_like/cells/boundary.hpp"
+#include "firmware_like/cells/front_cells.hpp"
 
 namespace bcnav::fw::nav {
-
-bool is_front_cell(int t, int d, double half_angle_rad) {
-  return std::abs(cells::wrap_pi(cells::cell_direction(t, d))) <= half_angle_rad + 1e-9;
-}
 
 CnnPaperPolicy::CnnPaperPolicy(const CnnPaperPolicyConfig& config)
     : config_(config), motion_(config.forward_mps, config.turn_rps, config.seed) {}
@@ -23,7 +20,7 @@ Twist CnnPaperPolicy::step(std::span<const float> activations, double /*dt_s*/) 
   for (int t = 0; t < d; ++t) {
     const double a = static_cast<double>(activations[static_cast<std::size_t>(t)]);
     all += a;
-    if (is_front_cell(t, d, config_.front_cells_half_angle_rad)) {
+    if (cells::is_front_cell(t, d, config_.front_cells_half_angle_rad)) {
       front += a;
       ++n_front;
     }

@@ -39,7 +39,4 @@ class CnnPaperPolicy {
   bool blocked_ = false;
 };
 
-// Whether cell t of d lies within +-half_angle of straight ahead (1e-9 rad tolerance).
-bool is_front_cell(int t, int d, double half_angle_rad);
-
 }  // namespace bcnav::fw::nav

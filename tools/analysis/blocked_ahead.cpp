@@ -1,6 +1,6 @@
 // The policies' "blocked ahead" tests on recorded activations: the cells and thresholds are read
 // from nav::ClearancePolicyConfig and nav::CnnPaperPolicyConfig (defaults, as the controller
-// runs them) and the front cells from nav::is_front_cell, the policies' own selection.
+// runs them) and the front cells from cells::is_front_cell, the policies' own selection.
 #include "tools/analysis/blocked_ahead.hpp"
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <limits>
 #include <numbers>
 
+#include "firmware_like/cells/front_cells.hpp"
 #include "firmware_like/nav/clearance_policy.hpp"
 #include "firmware_like/nav/cnn_paper_policy.hpp"
 
@@ -25,7 +26,7 @@ bool clearance_blocked(std::span<const float> a) {
   const int d = static_cast<int>(a.size());
   double centre_max = 0.0;
   for (int t = 0; t < d; ++t) {
-    if (!fw::nav::is_front_cell(t, d, config.centre_half_angle_rad)) continue;
+    if (!fw::cells::is_front_cell(t, d, config.centre_half_angle_rad)) continue;
     const double f = std::clamp(static_cast<double>(a[static_cast<std::size_t>(t)]), 0.0, 1.0);
     centre_max = std::max(centre_max, f);
   }
@@ -40,7 +41,7 @@ bool paper_blocked(std::span<const float> a) {
   for (int t = 0; t < d; ++t) {
     const double f = static_cast<double>(a[static_cast<std::size_t>(t)]);
     all += f;
-    if (fw::nav::is_front_cell(t, d, config.front_cells_half_angle_rad)) {
+    if (fw::cells::is_front_cell(t, d, config.front_cells_half_angle_rad)) {
       front += f;
       ++n_front;
     }

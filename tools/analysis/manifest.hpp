@@ -47,7 +47,7 @@ struct RunEntry {
 struct Manifest {
   std::string protocol;       // "paper", "default", "smoke", or "custom"
   double segment_s = 0;       // T: simulated seconds per training world and cycle
-  int cycles = 3;             // cycles 1..cycles-1 laser-driven, the last CNN-driven
+  int cycles = 3;             // training cycles (each run's mode says who drove it)
   double test_episode_s = 0;  // simulated seconds per test episode
   int test_episodes_per_world = 1;
   std::vector<std::string> train_worlds;  // as given to bcnav-sim

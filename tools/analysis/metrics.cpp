@@ -8,7 +8,7 @@
 #include <limits>
 #include <numbers>
 
-#include "firmware_like/nav/cnn_paper_policy.hpp"
+#include "firmware_like/cells/front_cells.hpp"
 #include "sim_backend/world/outline.hpp"
 
 namespace bcnav::tools::analysis {
@@ -17,7 +17,7 @@ std::vector<int> front_cells(int d, double half_angle_deg) {
   std::vector<int> out;
   const double half_angle_rad = half_angle_deg * std::numbers::pi / 180.0;
   for (int t = 0; t < d; ++t) {
-    if (fw::nav::is_front_cell(t, d, half_angle_rad)) out.push_back(t);
+    if (fw::cells::is_front_cell(t, d, half_angle_rad)) out.push_back(t);
   }
   return out;
 }

@@ -49,7 +49,7 @@ struct Coverage {
 Coverage floor_coverage(const FloorGrid& grid, const std::vector<PoseSample>& poses);
 
 // Cells within +-half_angle of straight ahead (cell t at t * 360 / d degrees), selected by the
-// policies' own nav::is_front_cell (1e-9 rad tolerance): b8 -> {0, 1, 7}, b12 -> {0, 1, 11},
+// policies' own cells::is_front_cell (1e-9 rad tolerance): b8 -> {0, 1, 7}, b12 -> {0, 1, 11},
 // b24 -> {0..3, 21..23}.
 std::vector<int> front_cells(int d, double half_angle_deg = 45.0);
 

@@ -208,6 +208,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   app.add_option("--generated-seed", generated_seed, "seed of the generated worlds")
       ->capture_default_str();
+  app.add_option("--cnn-cycles", c.cnn_cycles,
+                 "training cycles, counted from the last, in which the CNN drives under the "
+                 "safety layer (the others: the laser); the paper: 1")
+      ->check(CLI::Range(0, 3))
+      ->capture_default_str();
   app.add_flag("--dry-run", dry_run, "print the runs and their command lines, start nothing");
   app.add_option("--secure", c.secure_dir,
                  "DDS-Security folder (tools/make-secure-dir.sh): every child gets --secure DIR "

@@ -88,7 +88,9 @@ PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const 
   e.seed = k.seed;
   e.phase = phase;
   e.cycle = cycle;
-  e.mode = phase == "test" ? "test" : (cycle < k.c.cycles ? "train-laser" : "train-cnn");
+  e.mode = phase == "test"                        ? "test"
+           : cycle <= k.c.cycles - k.c.cnn_cycles ? "train-laser"
+                                                  : "train-cnn";
   e.world = world_name(world);
   e.world_path = world;
   e.spawn = spawn;
@@ -181,6 +183,8 @@ PlannedRun make_run(const Common& k, const std::string& phase, int cycle, const 
 std::vector<PlannedRun> plan_runs(const Config& c,
                                   const std::function<int(const std::string&)>& spawn_count) {
   if (c.cycles < 1) throw std::invalid_argument("cycles must be at least 1");
+  if (c.cnn_cycles < 0 || c.cnn_cycles > c.cycles)
+    throw std::invalid_argument("cnn_cycles must be in 0..cycles");
   if (c.train_worlds.empty() && !c.cells.empty()) throw std::invalid_argument("no training worlds");
   std::vector<PlannedRun> runs;
   auto spawn_for = [&](const std::string& world, int i) {

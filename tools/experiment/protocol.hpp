@@ -48,7 +48,8 @@ struct GeneratedTrainWorlds {
 struct Config {
   std::string protocol = "default";  // or "custom" once a time or a world list is overridden
   ProtocolTimes times;
-  int cycles = 3;  // 1..cycles-1 laser-driven, the last CNN-driven
+  int cycles = 3;      // training cycles over the training worlds
+  int cnn_cycles = 1;  // the last this many CNN-driven (under the safety layer), the rest laser
   std::vector<std::string> train_worlds = default_train_worlds();
   std::vector<std::string> test_worlds = default_test_worlds();
   GeneratedTrainWorlds generated;        // already in train_worlds once generated

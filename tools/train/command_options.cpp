@@ -4,8 +4,10 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
+#include <numbers>
 
 #include "firmware_like/cells/cell_kind.hpp"
+#include "firmware_like/cells/front_cells.hpp"
 #include "firmware_like/nn/convnet/convnet.hpp"
 #include "firmware_like/nn/optimizer.hpp"
 
@@ -75,6 +77,7 @@ bool parse_command(int argc, char** argv, CommandOptions& o, int& exit_code, std
       ->capture_default_str();
 
   std::string optimizer = "adamw", schedule = "cosine", loss = "mse", augment = "none";
+  double rear_weight = 1.0;
   std::vector<std::string> conv_only;
   bool no_progress = false;
   if (o.eval) {
@@ -108,6 +111,11 @@ bool parse_command(int argc, char** argv, CommandOptions& o, int& exit_code, std
     app.add_option("--loss", loss, "conv: mse | bce (on the sigmoid outputs)")
         ->check(CLI::IsMember({"mse", "bce"}))
         ->capture_default_str();
+    app.add_option("--rear-weight", rear_weight,
+                   "conv, boundary cells: loss weight of the cells more than 45 degrees off "
+                   "ahead (1 = every cell alike), as bcnav-controller's")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
     app.add_option("--augment", augment,
                    "none | default | key=value list (flip, brightness, contrast, gamma, "
                    "saturation, hue, channel_shuffle, grayscale, noise)")
@@ -122,7 +130,8 @@ bool parse_command(int argc, char** argv, CommandOptions& o, int& exit_code, std
         ->capture_default_str();
     app.add_option("--out", o.out_dir, "output folder")->capture_default_str();
     app.add_flag("--no-progress", no_progress, "no progress bar on stderr");
-    conv_only = {"--optimizer", "--weight-decay", "--lr-schedule", "--warmup", "--loss", "--ema"};
+    conv_only = {"--optimizer", "--weight-decay", "--lr-schedule", "--warmup",
+                 "--loss",      "--ema",          "--rear-weight"};
   }
 
   try {
@@ -166,6 +175,12 @@ bool parse_command(int argc, char** argv, CommandOptions& o, int& exit_code, std
       }
     }
     if (net_input->count() > 0) return fail("--net-input is for --net conv");
+  }
+  if (!o.eval && app.count("--rear-weight") > 0) {
+    if (!fw::cells::is_boundary(o.samples.labels.kind))
+      return fail("--rear-weight is for boundary cells (b8, b12, b24)");
+    o.model.conv.output_weights =
+        fw::cells::front_cell_weights(o.samples.labels.kind, rear_weight, std::numbers::pi / 4.0);
   }
   if (auto e = fw::learn::parse_augment(augment, o.augment)) return fail("--augment: " + *e);
   if (!o.val_worlds.empty() && o.val_fraction > 0.0) {

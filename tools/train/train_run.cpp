@@ -65,6 +65,8 @@ json options_json(const CommandOptions& o, int side) {
     j["warmup"] = opt.warmup_steps;
     j["ema"] = opt.ema;
     j["loss"] = fw::nn::to_string(o.model.conv.loss);
+    // Per cell; empty: every cell weighs 1.
+    j["cell_weights"] = o.model.conv.output_weights;
   }
   return j;
 }

@@ -178,6 +178,7 @@ struct ConvNet::Storage {
   ConvNetInt8 int8;
   bool int8_ready = false;
   float norm_lut[256];
+  float output_weight[kMaxOutputs];
   std::uint64_t steps = 0;
   Rng rng;
   int window = 16;
@@ -224,6 +225,17 @@ struct ConvNet::Storage {
     }
     if (o.batch < 1 || o.batch > kMaxBatch) {
       throw std::invalid_argument("nn::ConvNet: batch must be 1 to " + std::to_string(kMaxBatch));
+    }
+    if (!o.output_weights.empty()) {
+      if (static_cast<int>(o.output_weights.size()) != a.out) {
+        throw std::invalid_argument("nn::ConvNet: " + std::to_string(o.output_weights.size()) +
+                                    " output weights for " + std::to_string(a.out) + " outputs");
+      }
+      for (const float w : o.output_weights) {
+        if (!(w >= 0.0f && std::isfinite(w))) {
+          throw std::invalid_argument("nn::ConvNet: an output weight must be finite and >= 0");
+        }
+      }
     }
     if (!(o.bn_momentum > 0.0f && o.bn_momentum <= 1.0f)) {
       throw std::invalid_argument("nn::ConvNet: normalization momentum must be in (0, 1]");
@@ -278,6 +290,8 @@ struct ConvNet::Storage {
     bn_scale = arena.take<float>(bn_total);
     bn_shift = arena.take<float>(bn_total);
     int8.attach(arena.take_span(ConvNetInt8::arena_bytes(a)));
+    for (int j = 0; j < a.out; ++j)
+      output_weight[j] = o.output_weights.empty() ? 1.0f : o.output_weights[std::size_t(j)];
     for (int i = 0; i < 256; ++i) norm_lut[i] = (static_cast<float>(i) / 255.0f - 0.5f) / 0.25f;
     window = std::clamp(o.calibration_window, 1, kMaxCalibration);
     initialize(o.seed);
@@ -429,7 +443,8 @@ struct ConvNet::Storage {
     for (std::size_t i = 0; i < std::size_t(n) * a.out; ++i) {
       const float e = out[i] - target[i];
       sum += double(e) * e;
-      d_logit[i] = o.loss == Loss::kMse ? 2.0f * e * scale * out[i] * (1.0f - out[i]) : e * scale;
+      const float s = scale * output_weight[i % std::size_t(a.out)];
+      d_logit[i] = o.loss == Loss::kMse ? 2.0f * e * s * out[i] * (1.0f - out[i]) : e * s;
     }
     return static_cast<float>(sum / (double(n) * a.out));
   }

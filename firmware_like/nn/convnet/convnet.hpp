@@ -19,6 +19,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "firmware_like/nn/convnet/convnet_arch.hpp"
 #include "firmware_like/nn/cpu_features.hpp"
@@ -37,6 +38,10 @@ struct ConvNetOptions {
   int batch = 32;  // the largest batch train_batch takes
   OptimizerConfig optimizer{};
   Loss loss = Loss::kMse;
+  // Per output, a factor on its term of the loss (empty: all 1; else arch.out values, each
+  // finite and >= 0): outputs the input cannot inform, such as cells behind a camera, can be
+  // given less say in what the network learns. The returned loss stays the plain mean.
+  std::vector<float> output_weights{};
   float bn_momentum = 0.1f;     // running statistics: r <- (1 - m) r + m batch
   int calibration_window = 16;  // int8 activation ranges: max over this many recent frames
 };

@@ -18,7 +18,8 @@ std::string check(const ConvNetArch& a) {
     }
   }
   if (a.head < 0 || a.head > 1024) return "head units must be 0 to 1024";
-  if (a.out < 1 || a.out > 24) return "outputs must be 1 to 24";
+  if (a.out < 1 || a.out > kMaxOutputs)
+    return "outputs must be 1 to " + std::to_string(kMaxOutputs);
   return {};
 }
 

@@ -21,6 +21,7 @@
 namespace bcnav::fw::nn {
 
 inline constexpr int kMaxConvLayers = 6;
+inline constexpr int kMaxOutputs = 24;
 
 struct ConvNetArch {
   int in = 64;     // input width = height, pixels

@@ -30,6 +30,26 @@ bool has_flag(const std::vector<std::string>& args, const std::string& flag) {
 
 }  // namespace
 
+TEST(ExperimentPlan, CnnCyclesAreTheLastOnes) {
+  for (int n = 0; n <= 3; ++n) {
+    ex::Config c = smoke();
+    c.cnn_cycles = n;
+    c.baselines = false;
+    const auto runs = ex::plan_runs(c, [](const std::string&) { return 2; });
+    int cnn = 0;
+    for (const auto& r : runs) {
+      if (r.entry.phase != "train") continue;
+      const bool by_cnn = r.entry.cycle > 3 - n;
+      EXPECT_EQ(r.entry.mode, by_cnn ? "train-cnn" : "train-laser") << n << " " << r.entry.id;
+      cnn += by_cnn ? 1 : 0;
+    }
+    EXPECT_EQ(cnn, 5 * n);
+  }
+  ex::Config bad = smoke();
+  bad.cnn_cycles = 4;
+  EXPECT_THROW(ex::plan_runs(bad, [](const std::string&) { return 2; }), std::invalid_argument);
+}
+
 TEST(ExperimentPlan, ProtocolTimes) {
   EXPECT_EQ(ex::protocol_times("paper").segment_s, 180);
   EXPECT_EQ(ex::protocol_times("paper").episodes_per_world, 4);

@@ -1,11 +1,13 @@
 // The navigation policies and the safety layer on synthetic scans and activations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include "firmware_like/cells/front_cells.hpp"
 #include "firmware_like/cells/scan_view.hpp"
 #include "firmware_like/nav/blind_policy.hpp"
 #include "firmware_like/nav/clearance_policy.hpp"
@@ -101,12 +103,61 @@ TEST(LaserPolicy, DirectionReproducibleForASeedAndBothOccur) {
   EXPECT_LT(left, 35);
 }
 
+TEST(LaserPolicy, CloseApproachesEndLegsAtDrawnRangesAndTurnUntilClear) {
+  LaserPolicyConfig c;
+  c.approach_min_m = 0.6;
+  LaserPolicy p(c);
+  LaserPolicy plain;  // approach off: every leg ends at 2 m
+  EXPECT_DOUBLE_EQ(plain.leg_range_m(), 2.0);
+  Scan s;
+  double lowest = 2.0, highest = 0.0;
+  for (int leg = 0; leg < 40; ++leg) {
+    // Drive toward a wall 3 m ahead in 1 cm steps until the leg ends.
+    const double end = p.leg_range_m();
+    EXPECT_GE(end, 0.6);
+    EXPECT_LE(end, 2.0);
+    lowest = std::min(lowest, end);
+    highest = std::max(highest, end);
+    float r = 3.0f;
+    for (; r > 0.0f; r -= 0.01f) {
+      s.r[0] = r;
+      if (p.step(s.view(), kDt).linear_mps == 0.0) break;
+    }
+    EXPECT_TRUE(p.turning());
+    EXPECT_LT(static_cast<double>(r), end);
+    EXPECT_GT(static_cast<double>(r), end - 0.011);
+    // Turning goes on until the front is clear to 2 m, not just to the leg's range.
+    s.r[0] = 1.99f;
+    EXPECT_DOUBLE_EQ(p.step(s.view(), kDt).linear_mps, 0.0);
+    s.r[0] = 2.0f;
+    EXPECT_DOUBLE_EQ(p.step(s.view(), kDt).linear_mps, 1.0);
+  }
+  // The draws spread over the interval.
+  EXPECT_LT(lowest, 0.9);
+  EXPECT_GT(highest, 1.7);
+}
+
+TEST(LaserPolicy, CloseApproachesKeepThePlainRulesTurnDirections) {
+  LaserPolicyConfig c;
+  c.approach_min_m = 0.6;
+  c.seed = 7;
+  LaserPolicyConfig plain_config;
+  plain_config.seed = 7;
+  LaserPolicy a(c), plain(plain_config);
+  Scan blocked, clear;
+  blocked.r[0] = 0.3f;
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(a.step(blocked.view(), kDt).angular_rps, plain.step(blocked.view(), kDt).angular_rps);
+    EXPECT_EQ(a.step(clear.view(), kDt).linear_mps, plain.step(clear.view(), kDt).linear_mps);
+  }
+}
+
 TEST(CnnPaperPolicy, FrontCellsAgainstTheMean) {
-  EXPECT_TRUE(is_front_cell(7, 8, std::numbers::pi / 4));
-  EXPECT_TRUE(is_front_cell(0, 8, std::numbers::pi / 4));
-  EXPECT_TRUE(is_front_cell(1, 8, std::numbers::pi / 4));
-  EXPECT_FALSE(is_front_cell(2, 8, std::numbers::pi / 4));
-  EXPECT_FALSE(is_front_cell(6, 8, std::numbers::pi / 4));
+  EXPECT_TRUE(cells::is_front_cell(7, 8, std::numbers::pi / 4));
+  EXPECT_TRUE(cells::is_front_cell(0, 8, std::numbers::pi / 4));
+  EXPECT_TRUE(cells::is_front_cell(1, 8, std::numbers::pi / 4));
+  EXPECT_FALSE(cells::is_front_cell(2, 8, std::numbers::pi / 4));
+  EXPECT_FALSE(cells::is_front_cell(6, 8, std::numbers::pi / 4));
   CnnPaperPolicy p;
   // Wall ahead: front mean (1 + 0.5 + 0.5) / 3 = 0.667 > all mean 2 / 8 = 0.25.
   std::array<float, 8> ahead{1.0f, 0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.5f};

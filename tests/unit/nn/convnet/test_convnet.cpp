@@ -162,6 +162,39 @@ TEST(ConvNet, Int8FollowsFloat) {
   EXPECT_LT(sum / (3.0 * double(frames.size())), 0.02);
 }
 
+// Output weights scale each output's share of the gradient: the output bias, whose gradient is
+// that output's alone, moves 0x, 1x and 2x as far as without weights in the first update.
+TEST(ConvNet, OutputWeightsScaleEachOutputsGradient) {
+  const ConvNetArch a = tiny_arch();
+  std::mt19937 gen(5);
+  std::vector<std::uint8_t> rgb;
+  std::vector<float> target;
+  test::batch_of(a.in, 4, gen, rgb, target);
+  ConvNetOptions plain_options = sgd_unit_step(Isa::kPortable);
+  ConvNetOptions weighted_options = plain_options;
+  weighted_options.output_weights = {0.0f, 1.0f, 2.0f};
+  ConvNet plain(a, plain_options), weighted(a, weighted_options);
+  const std::size_t b = ConvNetLayout::of(a).out_b.at;
+  const std::vector<float> before(plain.params().begin() + b, plain.params().begin() + b + 3);
+  const float plain_loss = plain.train_batch(rgb, target, 4);
+  // The loss reported is the plain mean, whatever the weights.
+  EXPECT_FLOAT_EQ(weighted.train_batch(rgb, target, 4), plain_loss);
+  for (int j = 0; j < 3; ++j) {
+    const float moved = plain.params()[b + j] - before[j];
+    ASSERT_GT(std::abs(moved), 1e-5f) << j;
+    EXPECT_NEAR(weighted.params()[b + j] - before[j], weighted_options.output_weights[j] * moved,
+                1e-5f * std::abs(moved) + 1e-7f)
+        << j;
+  }
+  ConvNetOptions wrong = plain_options;
+  wrong.output_weights = {1.0f, 1.0f};  // 2 for 3 outputs
+  EXPECT_THROW(ConvNet(a, wrong), std::invalid_argument);
+  wrong.output_weights = {1.0f, -1.0f, 1.0f};
+  EXPECT_THROW(ConvNet(a, wrong), std::invalid_argument);
+  wrong.output_weights = {1.0f, std::nanf(""), 1.0f};
+  EXPECT_THROW(ConvNet(a, wrong), std::invalid_argument);
+}
+
 TEST(ConvNet, RefusesBadInput) {
   ConvNetOptions o;
   o.batch = 4;
