@@ -88,7 +88,15 @@ class Builder {
     rows.push_back({"protocol", m.protocol});
     rows.push_back(
         {"segment / test episode (s)", fmt(m.segment_s, 0) + " / " + fmt(m.test_episode_s, 0)});
-    rows.push_back({"cycles", std::to_string(m.cycles)});
+    std::set<int> cnn_cycles;  // the training cycles the CNN drove (each run's mode says so)
+    for (const auto& r : m.runs)
+      if (r.phase == "train" && r.mode == "train-cnn") cnn_cycles.insert(r.cycle);
+    rows.push_back(
+        {"cycles (CNN-driven)",
+         std::to_string(m.cycles) + " (" +
+             (cnn_cycles.empty() ? "none"
+                                 : join(std::vector<int>(cnn_cycles.begin(), cnn_cycles.end()))) +
+             ")"});
     rows.push_back({"training worlds", join(m.train_worlds)});
     rows.push_back({"test worlds", join(m.test_worlds)});
     rows.push_back({"variants", join(m.variants)});
