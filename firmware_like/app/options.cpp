@@ -3,7 +3,6 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <map>
-#include <numbers>
 #include <vector>
 
 #include "firmware_like/cells/cell_kind.hpp"
@@ -241,8 +240,7 @@ bool parse_options(int argc, char** argv, Options& o, int& exit_code) {
     if (app.count("--rear-weight") > 0) {
       if (!cells::is_boundary(c.labels.kind))
         return fail("--rear-weight", "is for boundary cells (b8, b12, b24)");
-      o.model.conv.output_weights =
-          cells::front_cell_weights(c.labels.kind, rear_weight, std::numbers::pi / 4.0);
+      o.model.conv.output_weights = cells::front_cell_weights(c.labels.kind, rear_weight);
     }
   } else if (app.count("--optimizer") + app.count("--lr-schedule") + app.count("--lr-steps") +
                  app.count("--warmup") + app.count("--loss") + app.count("--ema") +

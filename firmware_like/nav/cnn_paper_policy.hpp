@@ -6,9 +6,9 @@
 #pragma once
 
 #include <cstdint>
-#include <numbers>
 #include <span>
 
+#include "firmware_like/cells/front_cells.hpp"
 #include "firmware_like/nav/forward_turn.hpp"
 #include "firmware_like/nav/twist.hpp"
 
@@ -17,7 +17,7 @@ namespace bcnav::fw::nav {
 struct CnnPaperPolicyConfig {
   double forward_mps = 1.0;
   double turn_rps = 0.4;
-  double front_cells_half_angle_rad = 45.0 * std::numbers::pi / 180.0;
+  double front_cells_half_angle_rad = cells::kFrontHalfAngleRad;
   std::uint64_t seed = 1;
 };
 

@@ -14,8 +14,7 @@ constexpr std::uint64_t kApproachStream = 0xA5A5'0F0F'3C3C'9696ull;
 LaserPolicy::LaserPolicy(const LaserPolicyConfig& config)
     : config_(config),
       motion_(config.forward_mps, config.turn_rps, config.seed),
-      approach_rng_(config.seed ^ kApproachStream),
-      leg_range_m_(config.blocked_range_m) {
+      approach_rng_(config.seed ^ kApproachStream) {
   draw_leg();
 }
 

@@ -55,7 +55,7 @@ class LaserPolicy {
   LaserPolicyConfig config_;
   ForwardTurn motion_;
   TurnRng approach_rng_;
-  double leg_range_m_;
+  double leg_range_m_ = 0.0;  // set by draw_leg() at construction and after each turn
   bool blocked_ = false;
   float front_range_m_ = 0.0f;
 };

@@ -6,9 +6,11 @@
 
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
+#include "firmware_like/cells/front_cells.hpp"
 #include "sim_backend/world/world.hpp"
 #include "tools/analysis/blocked_ahead.hpp"
 #include "tools/analysis/track.hpp"
@@ -18,7 +20,7 @@ namespace bcnav::tools::analysis {
 struct MetricsOptions {
   double grid_cell_m = 0.25;        // coverage grid pitch
   double blocked_speed_mps = 0.05;  // |forward_mps| below this counts as blocked
-  double front_half_angle_deg = 45.0;
+  double front_half_angle_deg = fw::cells::kFrontHalfAngleRad * 180.0 / std::numbers::pi;
   int spawn = 0;  // the flood fill of the reachable floor starts at this spawn
   // The driving policy's "blocked ahead" test for the blocked-ahead counts (kNone: not made).
   BlockedAheadRule blocked_ahead_rule = BlockedAheadRule::kNone;

@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "sim_backend/world/world_loader.hpp"
 #include "tools/analysis/manifest.hpp"
@@ -80,9 +81,10 @@ class Builder {
     s.heading = "Experiment";
     const auto& m = manifest_;
     std::vector<std::vector<std::string>> rows{{"field", "value"}};
-    auto join = [](const auto& v) {
+    auto join = [](const auto& values) {
       std::ostringstream o;
-      for (std::size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
+      const char* sep = "";
+      for (const auto& v : values) o << std::exchange(sep, ", ") << v;
       return o.str();
     };
     rows.push_back({"protocol", m.protocol});
@@ -93,10 +95,7 @@ class Builder {
       if (r.phase == "train" && r.mode == "train-cnn") cnn_cycles.insert(r.cycle);
     rows.push_back(
         {"cycles (CNN-driven)",
-         std::to_string(m.cycles) + " (" +
-             (cnn_cycles.empty() ? "none"
-                                 : join(std::vector<int>(cnn_cycles.begin(), cnn_cycles.end()))) +
-             ")"});
+         std::to_string(m.cycles) + " (" + (cnn_cycles.empty() ? "none" : join(cnn_cycles)) + ")"});
     rows.push_back({"training worlds", join(m.train_worlds)});
     rows.push_back({"test worlds", join(m.test_worlds)});
     rows.push_back({"variants", join(m.variants)});

@@ -4,7 +4,6 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
-#include <numbers>
 
 #include "firmware_like/cells/cell_kind.hpp"
 #include "firmware_like/cells/front_cells.hpp"
@@ -179,8 +178,7 @@ bool parse_command(int argc, char** argv, CommandOptions& o, int& exit_code, std
   if (!o.eval && app.count("--rear-weight") > 0) {
     if (!fw::cells::is_boundary(o.samples.labels.kind))
       return fail("--rear-weight is for boundary cells (b8, b12, b24)");
-    o.model.conv.output_weights =
-        fw::cells::front_cell_weights(o.samples.labels.kind, rear_weight, std::numbers::pi / 4.0);
+    o.model.conv.output_weights = fw::cells::front_cell_weights(o.samples.labels.kind, rear_weight);
   }
   if (auto e = fw::learn::parse_augment(augment, o.augment)) return fail("--augment: " + *e);
   if (!o.val_worlds.empty() && o.val_fraction > 0.0) {

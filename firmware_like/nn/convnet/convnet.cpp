@@ -440,11 +440,14 @@ struct ConvNet::Storage {
   float loss_and_gradient(int n, const float* target) {
     double sum = 0.0;
     const float scale = 1.0f / (static_cast<float>(a.out) * static_cast<float>(n));
-    for (std::size_t i = 0; i < std::size_t(n) * a.out; ++i) {
-      const float e = out[i] - target[i];
-      sum += double(e) * e;
-      const float s = scale * output_weight[i % std::size_t(a.out)];
-      d_logit[i] = o.loss == Loss::kMse ? 2.0f * e * s * out[i] * (1.0f - out[i]) : e * s;
+    for (int b = 0; b < n; ++b) {
+      for (int j = 0; j < a.out; ++j) {
+        const std::size_t i = std::size_t(b) * a.out + j;
+        const float e = out[i] - target[i];
+        sum += double(e) * e;
+        const float s = scale * output_weight[j];
+        d_logit[i] = o.loss == Loss::kMse ? 2.0f * e * s * out[i] * (1.0f - out[i]) : e * s;
+      }
     }
     return static_cast<float>(sum / (double(n) * a.out));
   }

@@ -39,5 +39,5 @@ endif()
 if(TARGET bcnav_experiment_runner)
   bcnav_gtest(test_run_executor LABEL unit
     SOURCES test_run_executor.cpp
-    LIBS bcnav_experiment_runner)
+    LIBS bcnav_experiment_runner bcnav_test_files)
 endif()

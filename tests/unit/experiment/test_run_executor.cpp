@@ -3,12 +3,12 @@
 // connected is started once more and its first attempt's logs are kept; one that fails the
 // same way every time fails, naming both attempts; a failure of a process is not retried.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "tests/support/temp_files.hpp"
 #include "tools/common/domain_claim.hpp"
 #include "tools/experiment/run_executor.hpp"
 
@@ -20,10 +20,9 @@ namespace fs = std::filesystem;
 class RunExecutor : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("bcnav_run_executor_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
+    // In the test process's folder, kept when a test fails (tests/support/temp_files.hpp).
+    root_ = test::temp_path(std::string("run_executor_") +
+                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(root_ / "bin");
     fs::create_directories(root_ / "out");
     // The controller and the simulation end cleanly after a moment, like a short run.
@@ -38,7 +37,6 @@ class RunExecutor : public ::testing::Test {
     run_.entry.world_path = "w";
     run_.record_args = {"-o", "run.mcap"};
   }
-  void TearDown() override { fs::remove_all(root_); }
 
   void script(const std::string& name, const std::string& body) {
     const fs::path p = root_ / "bin" / name;
